@@ -1,0 +1,64 @@
+"""Closed-form inverse kinematics of the 3-DOF leg, the reference for tests and benchmarks.
+
+The leg is serial: hip abduction about body x at ``p_hip``, then an offset ``hip_offset`` (along
+the hip's y axis), hip flexion and knee about the hip link's y axis, with straight links ``thigh``
+and ``shank`` along the flexion plane. The geometry comes from the URDF via :class:`LegGeometry`.
+The knee-backward branch (knee angle negative, as the joint limits require) is returned.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from quadctl.robot import LegGeometry, Robot
+
+
+class AnalyticIKResult(NamedTuple):
+    """Result of :func:`analytic_leg_ik`.
+
+    Attributes:
+        q_leg: (3,) joint angles [rad] (abduction, flexion, knee); not clipped to the limits.
+        reachable: False when the target is outside the leg's annulus (then ``q_leg`` is the
+            closest stretched or folded configuration in the plane).
+    """
+
+    q_leg: np.ndarray
+    reachable: bool
+
+
+def analytic_leg_ik(geometry: LegGeometry, p_foot_in_body: np.ndarray) -> AnalyticIKResult:
+    """Joint angles that put one foot at ``p_foot_in_body`` (3,) [m]."""
+    if abs(geometry.hip_offset[0]) > 1e-12 or abs(geometry.hip_offset[2]) > 1e-12:
+        raise ValueError("analytic IK needs the hip offset along the hip's y axis only")
+    if np.linalg.norm(geometry.thigh[:2]) > 1e-12 or np.linalg.norm(geometry.shank[:2]) > 1e-12:
+        raise ValueError("analytic IK needs thigh and shank along the link's -z axis")
+    d = np.asarray(p_foot_in_body, dtype=float) - geometry.p_hip_in_body
+    x, y, z = d
+    oy = geometry.hip_offset[1]
+    l1, l2 = geometry.thigh_length, geometry.shank_length
+    reachable = True
+    rho2 = y * y + z * z - oy * oy
+    if rho2 < 0.0:
+        reachable = False
+        rho2 = 0.0
+    z_leg = -np.sqrt(rho2)  # foot below the flexion joint, in the abducted hip frame
+    abd = np.arctan2(z, y) - np.arctan2(z_leg, oy)
+    abd = (abd + np.pi) % (2 * np.pi) - np.pi
+    r2 = x * x + z_leg * z_leg
+    cos_knee = (r2 - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    if cos_knee > 1.0 or cos_knee < -1.0:
+        reachable = False
+        cos_knee = float(np.clip(cos_knee, -1.0, 1.0))
+    knee = -np.arccos(cos_knee)
+    vx, vz = -l2 * np.sin(knee), -l1 - l2 * np.cos(knee)
+    flex = np.arctan2(x, z_leg) - np.arctan2(vx, vz)
+    flex = (flex + np.pi) % (2 * np.pi) - np.pi
+    return AnalyticIKResult(np.array([abd, flex, knee]), reachable)
+
+
+def analytic_ik(robot: Robot, p_feet_in_body: np.ndarray) -> np.ndarray:
+    """(12,) joint angles [rad] placing the four feet at ``p_feet_in_body`` (4, 3) [m]."""
+    p = np.asarray(p_feet_in_body, dtype=float).reshape(4, 3)
+    return np.concatenate([analytic_leg_ik(g, p[k]).q_leg for k, g in enumerate(robot.legs)])

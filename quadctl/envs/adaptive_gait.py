@@ -1,0 +1,53 @@
+"""AdaptiveGaitEnv: the policy adapts the four gait parameters and adds foot residuals."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from quadctl.envs.base import QuadrupedWalkEnv
+
+
+class AdaptiveGaitEnv(QuadrupedWalkEnv):
+    """Trot on rough terrain with learned gait-parameter deltas and foot residuals.
+
+    Action (16,), in [-1, 1], clipped: [d_step_height, d_step_length, d_cycle_time,
+    d_body_height] scaled per policy step by :data:`~quadctl.envs.base.PARAM_DELTA_SCALES`
+    (0.005 m, 0.005 m, 0.05 s, 0.003 m), accumulated and clamped to the robot's ranges; then 12
+    foot offsets (legs FL, FR, RL, RR; x, y, z in the body frame) scaled by ``residual_scale``.
+    The deltas stay per policy step, as in the reference: at the default 50 Hz a parameter can
+    sweep its whole range in about a quarter of a second, fast enough for the terrain and slow
+    enough that one noisy action cannot jump the gait.
+
+    Observation (69,) with the default observation="reference": see :mod:`quadctl.envs.base`.
+    Reward: named set reward (default "reference"), each term in ``info["reward/<term>"]``.
+
+    Arguments:
+
+    ===================== ============================ ==================================================
+    argument              default                      meaning
+    ===================== ============================ ==================================================
+    ``model_path``        ``models/world_train.xml``   world XML including ``models/robot.xml``
+    ``gait_params``       robot defaults               nominal :class:`GaitParams` (or a dict)
+    ``residual_scale``    0.01                         foot residual per unit action [m]
+    ``max_episode_steps`` None                         episode length in policy steps (overrides seconds)
+    ``episode_seconds``   30.0                         episode length in simulated seconds
+    ``settle_steps``      250                          physics steps standing still after reset
+    ``seed``              None                         seed (resets once at construction when given)
+    ``terrain_seeds``     None                         a seed or pool of generated terrains, drawn per reset
+    ``terrain_level``     4                            level of generated terrains (0 flat ... 5)
+    ``policy_dt``         0.02                         policy period [s]
+    ``control_dt``        0.02                         controller (gait + IK) period [s]
+    ``physics_dt``        world file (0.002)           physics time step [s]
+    ``reward``            ``"reference"``              named reward set (``REWARD_SETS``)
+    ``reward_weights``    None                         per-term overrides of the reward set
+    ``observation``       ``"reference"``              ``"reference"`` or ``"local"`` (see base module)
+    ``randomize``         False                        perturb start x, y (+-0.2 m) and yaw (+-0.2 rad)
+    ``render_mode``       None                         ``"rgb_array"`` (headless with MUJOCO_GL)
+    ===================== ============================ ==================================================
+
+    ``reset(options={"randomize": True})`` perturbs one episode; ``options={"terrain_seed": s}``
+    picks a terrain. Episodes end ``terminated`` when |roll| or |pitch| exceeds 60 deg or the
+    physics diverges (``info["diverged"]``), and ``truncated`` at the time limit.
+    """
+
+    adaptive: ClassVar[bool] = True

@@ -1,0 +1,238 @@
+"""Diagonal-trot gait generator: nominal foot targets in the body frame, with swing/stance flags.
+
+Timing: one global phase in [0, 1) advances by ``dt / cycle_time``. Leg ``k`` has phase
+``(phase + offset_k) mod 1`` with offsets FL 0, FR 0.5, RL 0.5, RR 0 (FL with RR, FR with RL).
+A leg is in stance for leg phase in [0, duty) and in swing for [duty, 1); the default duty of
+0.5 is a pure trot.
+
+Stance: the foot moves straight backwards in the body frame from ``+step_length/2`` to
+``-step_length/2`` at constant speed ``step_length / (duty * cycle_time)``, at height 0.
+Swing: quintic Bezier curves, x with control points ``[-L/2]*3 + [L/2]*3`` and z with
+``[0, 0, c, c, 0, 0]``, ``c = 1.6 * step_height``: both start and end with zero velocity, so the
+foot lifts off and touches down vertically at rest, and z peaks at exactly ``step_height`` at
+mid-swing.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+from typing import NamedTuple
+
+import numpy as np
+
+from quadctl.errors import ConfigError
+from quadctl.robot import LEG_NAMES, Robot
+
+#: Leg phase offsets in ``LEG_NAMES`` order (FL, FR, RL, RR): diagonal pairs in phase.
+TROT_OFFSETS = np.array([0.0, 0.5, 0.5, 0.0])
+PARAM_NAMES: tuple[str, ...] = ("step_height", "step_length", "cycle_time", "body_height")
+_BINOM5 = np.array([1.0, 5.0, 10.0, 10.0, 5.0, 1.0])
+# Swing control points, per unit half-stroke (x) and per 1.6 step heights (z).
+_POW = np.arange(6)
+_POW_REV = 5 - _POW
+_X_SWING = np.array([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0])
+_Z_SWING = np.array([0.0, 0.0, 1.0, 1.0, 0.0, 0.0])
+
+
+def bezier5(control: np.ndarray, s: float) -> float:
+    """Quintic Bezier curve through six control points, evaluated at ``s`` in [0, 1]."""
+    basis = _BINOM5 * s**_POW * (1.0 - s) ** _POW_REV
+    return float(basis @ control)
+
+
+_FIELD_NAMES = ("step_height", "step_length", "cycle_time", "body_height", "duty_factor")
+
+
+@dataclass(frozen=True)
+class ParamRange:
+    """Allowed (min, max) and default of one gait parameter (units of the parameter)."""
+
+    min: float
+    max: float
+    default: float
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite([self.min, self.max, self.default]).all() and self.min < self.max):
+            raise ConfigError("ParamRange", "min/max", (self.min, self.max), "finite, min < max")
+        if not self.min <= self.default <= self.max:
+            raise ConfigError("ParamRange", "default", self.default, f"[{self.min}, {self.max}]")
+
+
+@dataclass(frozen=True)
+class GaitParams:
+    """The four gait parameters (units: [m], [m], [s], [m]); see :class:`GaitRanges`."""
+
+    step_height: float = 0.05
+    step_length: float = 0.06
+    cycle_time: float = 0.4
+    body_height: float = 0.17
+    duty_factor: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name in _FIELD_NAMES:
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value)):
+                raise ConfigError("GaitParams", name, value, "a finite number")
+        if self.step_height <= 0:
+            raise ConfigError("GaitParams", "step_height", self.step_height, "> 0 m")
+        if self.step_length < 0:
+            raise ConfigError("GaitParams", "step_length", self.step_length, ">= 0 m")
+        if self.cycle_time <= 0:
+            raise ConfigError("GaitParams", "cycle_time", self.cycle_time, "> 0 s")
+        if self.body_height <= 0:
+            raise ConfigError("GaitParams", "body_height", self.body_height, "> 0 m")
+        if not 0.0 < self.duty_factor < 1.0:
+            raise ConfigError("GaitParams", "duty_factor", self.duty_factor, "in (0, 1)")
+
+    def as_array(self) -> np.ndarray:
+        """(4,) values in ``PARAM_NAMES`` order."""
+        return np.array([self.step_height, self.step_length, self.cycle_time, self.body_height])
+
+    @classmethod
+    def from_array(cls, values: np.ndarray, duty_factor: float = 0.5) -> GaitParams:
+        """Inverse of :meth:`as_array`."""
+        h, length, t, b = (float(v) for v in values)
+        return cls(step_height=h, step_length=length, cycle_time=t, body_height=b, duty_factor=duty_factor)
+
+    def to_dict(self) -> dict[str, float]:
+        """Plain dictionary (for YAML and JSON)."""
+        return {
+            "step_height": float(self.step_height),
+            "step_length": float(self.step_length),
+            "cycle_time": float(self.cycle_time),
+            "body_height": float(self.body_height),
+            "duty_factor": float(self.duty_factor),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, float]) -> GaitParams:
+        """Build from a dictionary; unknown keys raise :class:`ConfigError`."""
+        known = {f.name for f in fields(cls)}
+        for key in data:
+            if key not in known:
+                raise ConfigError("GaitParams", key, data[key], f"one of {sorted(known)}")
+        return cls(**{k: float(v) for k, v in data.items()})
+
+    def nominal_speed(self) -> float:
+        """Forward speed of a perfect stance stroke [m/s]: step length over stance time."""
+        return self.step_length / (self.duty_factor * self.cycle_time)
+
+    def with_values(self, **values: float) -> GaitParams:
+        """A copy with some fields replaced."""
+        return replace(self, **values)
+
+
+@dataclass(frozen=True)
+class GaitRanges:
+    """Ranges of the four gait parameters for this robot.
+
+    Attributes:
+        step_height: swing apex above the stance line [m].
+        step_length: stance stroke length [m].
+        cycle_time: duration of one full gait cycle [s].
+        body_height: hip height above the feet (foot centres) [m].
+    """
+
+    step_height: ParamRange = ParamRange(0.015, 0.08, GaitParams.step_height)
+    step_length: ParamRange = ParamRange(0.0, 0.16, GaitParams.step_length)
+    cycle_time: ParamRange = ParamRange(0.24, 0.8, GaitParams.cycle_time)
+    body_height: ParamRange = ParamRange(0.13, 0.20, GaitParams.body_height)
+
+    def lows(self) -> np.ndarray:
+        """(4,) lower bounds in ``PARAM_NAMES`` order."""
+        return np.array([getattr(self, n).min for n in PARAM_NAMES])
+
+    def highs(self) -> np.ndarray:
+        """(4,) upper bounds in ``PARAM_NAMES`` order."""
+        return np.array([getattr(self, n).max for n in PARAM_NAMES])
+
+    def defaults(self) -> GaitParams:
+        """The default parameters."""
+        return GaitParams(**{n: getattr(self, n).default for n in PARAM_NAMES})
+
+
+class GaitState(NamedTuple):
+    """Output of :meth:`TrotGait.foot_targets`.
+
+    Attributes:
+        p_feet: (4, 3) nominal foot targets in the body frame [m].
+        swing: (4,) True for legs in swing.
+        leg_phase: (4,) phase of each leg in [0, 1).
+        swing_progress: (4,) progress in [0, 1] within the current stance or swing segment.
+    """
+
+    p_feet: np.ndarray
+    swing: np.ndarray
+    leg_phase: np.ndarray
+    swing_progress: np.ndarray
+
+
+def foot_offset(leg_phase: float, params: GaitParams, stride_delta: float = 0.0) -> tuple[np.ndarray, bool, float]:
+    """Foot offset (x, 0, z) [m] from the neutral point for one leg phase.
+
+    ``stride_delta`` [m] lengthens (or shortens) this leg's stroke, for steering.
+    Returns the offset, whether the leg is in swing, and progress within its segment.
+    """
+    length = max(params.step_length + stride_delta, 0.0)
+    half = 0.5 * length
+    duty = params.duty_factor
+    if leg_phase < duty:
+        s = leg_phase / duty
+        return np.array([half - length * s, 0.0, 0.0]), False, s
+    s = (leg_phase - duty) / (1.0 - duty)
+    x = bezier5(np.array([-half, -half, -half, half, half, half]), s)
+    c = 1.6 * params.step_height
+    z = bezier5(np.array([0.0, 0.0, c, c, 0.0, 0.0]), s)
+    return np.array([x, 0.0, z]), True, s
+
+
+class TrotGait:
+    """Diagonal trot around the neutral stance of the robot (feet under the hip flexion joints).
+
+    Args:
+        robot: the robot; its leg geometry gives the neutral foot positions.
+        offsets: (4,) leg phase offsets, default :data:`TROT_OFFSETS`.
+    """
+
+    def __init__(self, robot: Robot, offsets: np.ndarray | None = None) -> None:
+        self.offsets = TROT_OFFSETS.copy() if offsets is None else np.asarray(offsets, dtype=float)
+        if self.offsets.shape != (len(LEG_NAMES),):
+            raise ConfigError("TrotGait", "offsets", self.offsets.shape, "shape (4,)")
+        #: (4, 3) neutral foot positions at zero height (x, y of the flexion joints) [m].
+        self.p_neutral = np.array([leg.p_hip_in_body + leg.hip_offset for leg in robot.legs])
+        self.p_neutral[:, 2] = 0.0
+        self.phase = 0.0
+
+    def reset(self, phase: float = 0.0) -> None:
+        """Restart the cycle at ``phase`` in [0, 1)."""
+        self.phase = float(phase) % 1.0
+
+    def advance(self, dt: float, params: GaitParams) -> None:
+        """Advance the phase by ``dt`` [s] at the cycle time of ``params``."""
+        self.phase = (self.phase + dt / params.cycle_time) % 1.0
+
+    def foot_targets(self, params: GaitParams, stride_delta: np.ndarray | None = None) -> GaitState:
+        """Nominal foot targets at the current phase (the four legs of :func:`foot_offset`).
+
+        Args:
+            params: gait parameters.
+            stride_delta: optional (4,) per-leg change of stroke length [m] (steering).
+        """
+        leg_phase = (self.phase + self.offsets) % 1.0
+        length = np.full(4, params.step_length)
+        if stride_delta is not None:
+            length = np.maximum(length + stride_delta, 0.0)
+        half = 0.5 * length
+        duty = params.duty_factor
+        swing = leg_phase >= duty
+        progress = np.where(swing, (leg_phase - duty) / (1.0 - duty), leg_phase / duty)
+        # Quintic Bernstein basis at each leg's progress: (4, 6).
+        s = progress[:, None]
+        basis = _BINOM5 * s**_POW * (1.0 - s) ** _POW_REV
+        x_swing = half * (basis @ _X_SWING)
+        z_swing = 1.6 * params.step_height * (basis @ _Z_SWING)
+        p = self.p_neutral.copy()
+        p[:, 0] += np.where(swing, x_swing, half - length * progress)
+        p[:, 2] = np.where(swing, z_swing, 0.0) - params.body_height
+        return GaitState(p, swing, leg_phase, progress)

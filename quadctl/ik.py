@@ -1,0 +1,404 @@
+"""Whole-leg QP inverse kinematics: four foot targets in the body frame -> 12 joint targets.
+
+Each call runs damped Gauss-Newton iterations. Iteration ``k`` solves the QP
+
+    minimise    1/2 ||J dq - e||^2 + 1/2 lambda ||dq||^2
+    subject to  max(q_min - q, -step) <= dq <= min(q_max - q, step)
+
+where ``J`` (12x12, block diagonal with one 3x3 block per leg) is the foot-position Jacobian,
+``e`` (12,) the stacked foot-position error and ``lambda = damping + error_damping * ||e||^2``
+(Sugihara-style damping, which keeps unreachable targets well posed). The QP is built by
+:func:`build_qp` (so tests can inspect it) and solved by a :class:`QPBackend`; the default keeps one
+persistent OSQP problem and only updates its numbers between solves.
+
+An unreachable target ends at the closest configuration within the joint limits that the
+iterations find, with ``reached`` False for that leg; it never raises. A non-finite or misshaped
+input raises :class:`IKInputError`. A QP the backend reports as unsolved is never applied: the
+iteration stops and the result carries the solver status.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple, Protocol
+
+import numpy as np
+import scipy.sparse as sp
+
+from quadctl.errors import ConfigError, IKInputError, SolverError, UnknownNameError
+from quadctl.kinematics import LegKinematics
+from quadctl.robot import Robot
+
+NV = 12
+# Upper triangles of the four 3x3 diagonal blocks, in CSC (column-major) storage order.
+_DIAG = np.arange(NV)
+_P_COLS = np.array([c for c in range(NV) for _ in range(3 * (c // 3), c + 1)])
+_P_ROWS = np.array([r for c in range(NV) for r in range(3 * (c // 3), c + 1)])
+_P_INDPTR = np.concatenate([[0], np.cumsum([c % 3 + 1 for c in range(NV)])])
+
+
+@dataclass(frozen=True)
+class IKConfig:
+    """Settings of :class:`WholeLegIK`.
+
+    Attributes:
+        tolerance: foot-position error under which a leg counts as reached [m].
+        max_iterations: Gauss-Newton iterations per solve.
+        step_limit: largest joint change per iteration [rad].
+        damping: constant Levenberg-Marquardt damping [m^2/rad^2].
+        error_damping: damping added per squared error [1/rad^2].
+        min_step: iterations stop when every joint moved less than this [rad].
+        solver: ``"osqp"`` (persistent problem) or any qpsolvers backend name (``"daqp"``, ...).
+        extrapolate: start from ``2 q[t-1] - q[t-2]`` (first-order extrapolation of the last two
+            solutions) instead of ``q[t-1]``; along a smooth trajectory this removes most of the
+            first Gauss-Newton step, so most ticks need a single QP.
+        osqp_eps: absolute and relative tolerance of OSQP.
+    """
+
+    tolerance: float = 5e-5
+    max_iterations: int = 30
+    step_limit: float = 0.5
+    damping: float = 1e-9
+    error_damping: float = 0.1
+    min_step: float = 1e-9
+    solver: str = "osqp"
+    osqp_eps: float = 1e-6
+    extrapolate: bool = True
+
+    def __post_init__(self) -> None:
+        positive = {
+            "tolerance": (self.tolerance, "> 0 m"),
+            "step_limit": (self.step_limit, "> 0 rad"),
+            "min_step": (self.min_step, "> 0 rad"),
+            "osqp_eps": (self.osqp_eps, "> 0"),
+        }
+        for name, (value, allowed) in positive.items():
+            if not (np.isfinite(value) and value > 0):
+                raise ConfigError("IKConfig", name, value, allowed)
+        if not (isinstance(self.max_iterations, int) and self.max_iterations >= 1):
+            raise ConfigError("IKConfig", "max_iterations", self.max_iterations, "integer >= 1")
+        for name in ("damping", "error_damping"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise ConfigError("IKConfig", name, value, ">= 0")
+        if self.solver != "osqp" and self.solver not in available_solvers():
+            raise UnknownNameError("QP solver", self.solver, ("osqp", *available_solvers()))
+
+
+class QPProblem(NamedTuple):
+    """One IK iteration's QP: minimise 1/2 x^T P x + g^T x subject to lb <= x <= ub.
+
+    Attributes:
+        P: (12, 12) symmetric positive definite Hessian, block diagonal (one 3x3 block per leg).
+        g: (12,) linear cost.
+        lb, ub: (12,) bounds on the joint step [rad].
+    """
+
+    P: np.ndarray
+    g: np.ndarray
+    lb: np.ndarray
+    ub: np.ndarray
+
+
+class QPSolution(NamedTuple):
+    """A backend's answer. ``x`` is only meaningful when ``found`` is True."""
+
+    x: np.ndarray
+    found: bool
+    status: str
+
+
+class IKResult(NamedTuple):
+    """Result of :meth:`WholeLegIK.solve`.
+
+    Attributes:
+        q: (12,) joint targets [rad], always within the joint limits.
+        converged: every leg reached its target within ``tolerance``.
+        reached: (4,) per-leg reached flags.
+        error_per_leg: (4,) remaining foot-position error [m].
+        iterations: QP iterations run.
+        status: ``"converged"``, ``"stationary"`` (no further progress: closest configuration),
+            ``"max_iterations"``, or ``"qp_failed:<solver status>"``.
+    """
+
+    q: np.ndarray
+    converged: bool
+    reached: np.ndarray
+    error_per_leg: np.ndarray
+    iterations: int
+    status: str
+
+
+def build_qp(
+    jacobian: np.ndarray,
+    errors: np.ndarray,
+    q: np.ndarray,
+    q_min: np.ndarray,
+    q_max: np.ndarray,
+    config: IKConfig,
+) -> QPProblem:
+    """Build one Gauss-Newton QP.
+
+    Args:
+        jacobian: (12, 12) stacked foot-position Jacobian, block diagonal [m/rad].
+        errors: (12,) stacked target minus current foot positions [m].
+        q: (12,) current joint angles [rad], within the limits.
+        q_min, q_max: (12,) joint limits [rad].
+        config: damping and step limit.
+    """
+    lam = config.damping + config.error_damping * float(errors @ errors)
+    jac_t = jacobian.T
+    P = jac_t @ jacobian
+    P[_DIAG, _DIAG] += lam
+    g = -(jac_t @ errors)
+    lb = np.maximum(q_min - q, -config.step_limit)
+    ub = np.minimum(q_max - q, config.step_limit)
+    return QPProblem(P, g, lb, ub)
+
+
+class QPBackend(Protocol):
+    """Solves a :class:`QPProblem` with the block-diagonal sparsity of :func:`build_qp`."""
+
+    def solve(self, problem: QPProblem) -> QPSolution: ...
+
+    def reset(self) -> None: ...
+
+
+class OSQPBackend:
+    """A persistent OSQP problem: set up once, then updated (P values, g, bounds) and re-solved.
+
+    OSQP warm-starts each solve from the previous primal and dual solution. The numbers are pushed
+    through the compiled solver object behind ``osqp.OSQP``: the Python wrapper's ``update`` and
+    ``solve`` add about 30 us of bookkeeping per call (a derivative cache, an info namespace) to
+    a 15 us solve. ``tests/test_ik.py`` checks both paths give the same answer.
+    """
+
+    def __init__(self, eps: float = 1e-9, max_iter: int = 4000, check_termination: int = 5) -> None:
+        import osqp
+
+        self._osqp = osqp
+        self._settings = dict(
+            verbose=False,
+            eps_abs=eps,
+            eps_rel=eps,
+            max_iter=max_iter,
+            polishing=False,
+            warm_starting=True,
+            adaptive_rho=True,
+            check_termination=check_termination,
+        )
+        self._solved = int(osqp.SolverStatus.OSQP_SOLVED)
+        self._wrapper: object | None = None
+        self._ext: object | None = None
+
+    @staticmethod
+    def upper_csc_values(P: np.ndarray) -> np.ndarray:
+        """(24,) upper-triangular values of the block-diagonal P in CSC storage order."""
+        return P[_P_ROWS, _P_COLS]
+
+    def _setup(self, problem: QPProblem) -> None:
+        # Explicit pattern: every upper-triangular entry of the four 3x3 blocks is stored, even
+        # when it is zero now, so later value updates always match the setup's sparsity.
+        P = sp.csc_matrix((self.upper_csc_values(problem.P), _P_ROWS, _P_INDPTR), shape=(NV, NV))
+        solver = self._osqp.OSQP()
+        solver.setup(P, problem.g, sp.identity(NV, format="csc"), problem.lb, problem.ub, **self._settings)
+        self._wrapper = solver
+        ext = getattr(solver, "_solver", None)
+        needed = ("update_data_vec", "update_data_mat", "solve", "info", "solution")
+        self._ext = ext if ext is not None and all(hasattr(ext, a) for a in needed) else None
+
+    def solve(self, problem: QPProblem) -> QPSolution:
+        if self._wrapper is None:
+            self._setup(problem)
+            ext = self._ext
+            if ext is not None:
+                ext.solve()
+        else:
+            Px = self.upper_csc_values(problem.P)
+            ext = self._ext
+            if ext is not None:
+                flags = (
+                    ext.update_data_vec(q=problem.g, l=problem.lb, u=problem.ub),
+                    ext.update_data_mat(P_x=Px, P_i=None, A_x=None, A_i=None),
+                )
+                if any(flags):
+                    raise SolverError(f"OSQP rejected the problem update (error codes {flags})")
+                ext.solve()
+            else:
+                self._wrapper.update(Px=Px, q=problem.g, l=problem.lb, u=problem.ub)
+        if ext is not None:
+            status_val = int(ext.info.status_val)
+            status = str(ext.info.status)
+            x = np.array(ext.solution.x, dtype=float)
+        else:
+            res = self._wrapper.solve(raise_error=False)
+            status_val, status = int(res.info.status_val), str(res.info.status)
+            x = np.array(res.x, dtype=float)
+        found = status_val == self._solved and x.shape == (NV,) and bool(np.isfinite(x).all())
+        return QPSolution(x, found, status)
+
+    def reset(self) -> None:
+        self._wrapper = None
+        self._ext = None
+
+
+class QpsolversBackend:
+    """Any qpsolvers backend (daqp, proxqp, quadprog, ...), for comparison with OSQP."""
+
+    def __init__(self, name: str) -> None:
+        import qpsolvers
+
+        if name not in qpsolvers.available_solvers:
+            raise UnknownNameError("QP solver", name, qpsolvers.available_solvers)
+        self._qpsolvers = qpsolvers
+        self.name = name
+
+    def solve(self, problem: QPProblem) -> QPSolution:
+        qp = self._qpsolvers.Problem(problem.P, problem.g, lb=problem.lb, ub=problem.ub)
+        sol = self._qpsolvers.solve_problem(qp, solver=self.name)
+        found = bool(sol.found) and sol.x is not None and bool(np.all(np.isfinite(sol.x)))
+        x = np.asarray(sol.x, dtype=float) if sol.x is not None else np.full(NV, np.nan)
+        return QPSolution(x, found, "solved" if found else "not_found")
+
+    def reset(self) -> None:
+        pass
+
+
+def available_solvers() -> tuple[str, ...]:
+    """Backend names accepted by :class:`IKConfig` besides ``"osqp"``."""
+    try:
+        import qpsolvers
+    except ImportError:  # pragma: no cover - qpsolvers is a dependency
+        return ()
+    return tuple(qpsolvers.available_solvers)
+
+
+def make_backend(config: IKConfig) -> QPBackend:
+    """The backend named by ``config.solver``."""
+    if config.solver == "osqp":
+        return OSQPBackend(eps=config.osqp_eps)
+    return QpsolversBackend(config.solver)
+
+
+def _check_array(name: str, value: object, shape: tuple[int, ...]) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise IKInputError(name, f"cannot be read as a float array ({exc})") from exc
+    if arr.shape != shape:
+        raise IKInputError(name, f"has shape {arr.shape}; expected {shape}")
+    if not np.all(np.isfinite(arr)):
+        bad = np.argwhere(~np.isfinite(arr)).tolist()
+        raise IKInputError(name, f"holds NaN or infinite values at indices {bad}")
+    return arr
+
+
+def _leg_errors(errors: np.ndarray) -> np.ndarray:
+    return np.sqrt((errors * errors).reshape(4, 3).sum(axis=1))
+
+
+class WholeLegIK:
+    """QP inverse kinematics of the four legs, warm-started from its previous solution.
+
+    The kinematics at the last solution are kept, so a warm-started solve begins without a
+    forward-kinematics pass. With ``config.extrapolate``, the extrapolated start ``2 q[t-1] -
+    q[t-2]`` is tried too and kept only when it starts closer to the targets.
+
+    Args:
+        robot: the robot (limits and Pinocchio model).
+        config: solver settings; ``IKConfig()`` when None.
+    """
+
+    def __init__(self, robot: Robot, config: IKConfig | None = None) -> None:
+        self.robot = robot
+        self.config = config if config is not None else IKConfig()
+        self.kinematics = LegKinematics(robot)
+        self._trial = LegKinematics(robot)
+        self.backend = make_backend(self.config)
+        self._q_min = robot.q_min.copy()
+        self._q_max = robot.q_max.copy()
+        self._q_warm: np.ndarray | None = None
+        self._q_warm_prev: np.ndarray | None = None
+        self._kin_at_warm = False  # self.kinematics holds the state at self._q_warm
+
+    def reset(self, q: np.ndarray | None = None) -> None:
+        """Forget the warm start (or set it to ``q``) and reset the QP backend."""
+        self._q_warm = None if q is None else _check_array("q", q, (NV,)).copy()
+        self._q_warm_prev = None
+        self._kin_at_warm = False
+        self.backend.reset()
+
+    def _clip(self, q: np.ndarray) -> np.ndarray:
+        return np.minimum(np.maximum(q, self._q_min, out=q), self._q_max, out=q)
+
+    def _start(self, target_flat: np.ndarray, q_current: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """Start configuration and its error; ``self.kinematics`` is left at that configuration."""
+        kin = self.kinematics
+        if q_current is not None or self._q_warm is None:
+            q = self.robot.q_nominal() if q_current is None else q_current.copy()
+            self._clip(q)
+            kin.update(q)
+            return q, target_flat - kin.foot_positions().ravel()
+        q = self._q_warm.copy()
+        if not self._kin_at_warm:
+            kin.update(q)
+        errors = target_flat - kin.foot_positions().ravel()
+        if self.config.extrapolate and self._q_warm_prev is not None:
+            q_ex = self._clip(2.0 * q - self._q_warm_prev)
+            self._trial.update(q_ex)
+            errors_ex = target_flat - self._trial.foot_positions().ravel()
+            if errors_ex @ errors_ex < errors @ errors:
+                self.kinematics, self._trial = self._trial, kin
+                return q_ex, errors_ex
+        return q, errors
+
+    def solve(self, p_feet_target: np.ndarray, q_current: np.ndarray | None = None) -> IKResult:
+        """Joint angles placing the feet at ``p_feet_target`` (4, 3) [m], body frame.
+
+        Args:
+            p_feet_target: (4, 3) foot targets, legs in ``FL, FR, RL, RR`` order [m].
+            q_current: (12,) start configuration [rad]; defaults to the previous solution, then to
+                the mid-range configuration. It is clipped into the joint limits first.
+        """
+        target = _check_array("p_feet_target", p_feet_target, (4, 3))
+        if q_current is not None:
+            q_current = _check_array("q_current", q_current, (NV,))
+        target_flat = target.ravel()
+        cfg = self.config
+        q, errors = self._start(target_flat, q_current)
+        kin = self.kinematics
+        err_leg = _leg_errors(errors)
+        status = "max_iterations"
+        iterations = 0
+        while True:
+            if err_leg.max() <= cfg.tolerance:
+                status = "converged"
+                break
+            if iterations >= cfg.max_iterations:
+                break
+            problem = build_qp(kin.stacked_jacobian(), errors, q, self._q_min, self._q_max, cfg)
+            sol = self.backend.solve(problem)
+            iterations += 1
+            if not sol.found:
+                status = f"qp_failed:{sol.status}"
+                self.backend.reset()
+                break
+            q += sol.x
+            self._clip(q)
+            kin.update(q)
+            errors = target_flat - kin.foot_positions().ravel()
+            err_leg = _leg_errors(errors)
+            if np.abs(sol.x).max() < cfg.min_step:
+                status = "converged" if err_leg.max() <= cfg.tolerance else "stationary"
+                break
+        reached = err_leg <= cfg.tolerance
+        self._q_warm_prev = self._q_warm if status == "converged" else None
+        self._q_warm = q.copy()
+        self._kin_at_warm = True
+        return IKResult(q, bool(reached.all()), reached, err_leg, iterations, status)
+
+
+def check_solver_available(name: str) -> None:
+    """Raise :class:`SolverError` when a named backend cannot be used here."""
+    if name != "osqp" and name not in available_solvers():
+        raise SolverError(f"QP solver {name!r} is not installed; available: osqp, {available_solvers()}")

@@ -1,0 +1,220 @@
+"""Simulation layer: owns the MuJoCo model and data, runs a controller over physics substeps,
+reads the robot's sensors, and detects divergence.
+
+Frames: positions and linear velocities are in the world frame unless a name says
+``in_body``; the body angular velocity is the gyro's (body frame).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from quadctl.errors import ConfigError, ModelStructureError, SimulationDivergedError
+from quadctl.robot import FOOT_FRAMES, JOINT_NAMES, LEG_NAMES, TRUNK_BODY, Robot
+from quadctl.terrain import Heightfield
+
+#: A foot counts as in contact above this normal force [N].
+CONTACT_FORCE_THRESHOLD = 0.5
+_DIVERGENCE_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+)
+
+
+class SensorReading(NamedTuple):
+    """Robot state read from the MJCF sensors.
+
+    Attributes:
+        time: simulated time [s].
+        body_pos: (3,) trunk position, world [m].
+        body_quat: (4,) trunk orientation [w, x, y, z], normalised.
+        body_linvel: (3,) trunk linear velocity, world [m/s].
+        body_angvel: (3,) trunk angular velocity, body frame (gyro) [rad/s].
+        q: (12,) joint positions [rad]. dq: (12,) joint velocities [rad/s].
+        foot_pos: (4, 3) foot positions, world [m]. foot_vel: (4, 3) foot velocities, world [m/s].
+        foot_contact: (4,) 1.0 where the foot's normal force exceeds the threshold, else 0.0.
+    """
+
+    time: float
+    body_pos: np.ndarray
+    body_quat: np.ndarray
+    body_linvel: np.ndarray
+    body_angvel: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    foot_pos: np.ndarray
+    foot_vel: np.ndarray
+    foot_contact: np.ndarray
+
+
+def quat_to_rpy(quat: np.ndarray) -> np.ndarray:
+    """(3,) roll, pitch, yaw [rad] (ZYX convention) of a [w, x, y, z] quaternion."""
+    w, x, y, z = (float(v) for v in quat)
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(min(1.0, max(-1.0, 2 * (w * y - z * x))))
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return np.array([roll, pitch, yaw])
+
+
+class Simulation:
+    """The robot in a compiled world.
+
+    Args:
+        model: a world that includes ``models/robot.xml``.
+        robot: the robot description (joint names and order).
+        heightfield: the world's terrain, used to spawn above it; None for flat ground.
+        substeps_per_control: physics steps per controller tick.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        robot: Robot,
+        heightfield: Heightfield | None = None,
+        substeps_per_control: int = 5,
+    ) -> None:
+        if not (isinstance(substeps_per_control, int) and substeps_per_control >= 1):
+            raise ConfigError("Simulation", "substeps_per_control", substeps_per_control, "integer >= 1")
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.robot = robot
+        self.heightfield = heightfield
+        self.substeps = substeps_per_control
+        self._trunk = self._id(mujoco.mjtObj.mjOBJ_BODY, TRUNK_BODY)
+        self._root_qadr = int(model.jnt_qposadr[model.body_jntadr[self._trunk]])
+        self._root_vadr = int(model.jnt_dofadr[model.body_jntadr[self._trunk]])
+        jids = [self._id(mujoco.mjtObj.mjOBJ_JOINT, n) for n in JOINT_NAMES]
+        self._qadr = np.array([model.jnt_qposadr[j] for j in jids])
+        self._vadr = np.array([model.jnt_dofadr[j] for j in jids])
+        self._act = np.array([self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in JOINT_NAMES])
+        self._sensor = {}
+        names = ["body_pos", "body_quat", "body_linvel", "body_gyro"]
+        names += [f"{n}_pos" for n in JOINT_NAMES] + [f"{n}_vel" for n in JOINT_NAMES]
+        names += [f"{leg}_foot_pos" for leg in LEG_NAMES] + [f"{leg}_foot_vel" for leg in LEG_NAMES]
+        names += [f"{leg}_foot_touch" for leg in LEG_NAMES]
+        for n in names:
+            sid = self._id(mujoco.mjtObj.mjOBJ_SENSOR, n)
+            self._sensor[n] = (int(model.sensor_adr[sid]), int(model.sensor_dim[sid]))
+        self._joint_pos_adr = np.array([self._sensor[f"{n}_pos"][0] for n in JOINT_NAMES])
+        self._joint_vel_adr = np.array([self._sensor[f"{n}_vel"][0] for n in JOINT_NAMES])
+        self._foot_pos_adr = np.array([self._sensor[f"{leg}_foot_pos"][0] + i for leg in LEG_NAMES for i in range(3)])
+        self._foot_vel_adr = np.array([self._sensor[f"{leg}_foot_vel"][0] + i for leg in LEG_NAMES for i in range(3)])
+        self._touch_adr = np.array([self._sensor[f"{leg}_foot_touch"][0] for leg in LEG_NAMES])
+        self._foot_sites = [self._id(mujoco.mjtObj.mjOBJ_SITE, f) for f in FOOT_FRAMES]
+        self.diverged_reason: str | None = None
+
+    def _id(self, objtype: mujoco.mjtObj, name: str) -> int:
+        idx = mujoco.mj_name2id(self.model, objtype, name)
+        if idx < 0:
+            raise ModelStructureError(f"world has no {objtype.name[6:].lower()} named {name!r}")
+        return idx
+
+    @property
+    def dt_physics(self) -> float:
+        """Physics time step [s]."""
+        return float(self.model.opt.timestep)
+
+    @property
+    def dt_control(self) -> float:
+        """Controller period [s]."""
+        return self.substeps * self.dt_physics
+
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+        return float(self.data.time)
+
+    def terrain_height(self, x: float, y: float, radius: float = 0.0) -> float:
+        """Highest terrain point within ``radius`` of (x, y) [m]; 0 on flat ground."""
+        if self.heightfield is None:
+            return 0.0
+        if radius > 0:
+            return self.heightfield.max_height_near(x, y, radius)
+        return self.heightfield.height_at(x, y)
+
+    def reset(
+        self,
+        q_joints: np.ndarray,
+        x: float = 0.0,
+        y: float = 0.0,
+        yaw: float = 0.0,
+        body_height: float = 0.17,
+        clearance: float = 0.01,
+    ) -> None:
+        """Place the robot at (x, y) with heading ``yaw`` [rad], joints at ``q_joints`` (12,).
+
+        The trunk is spawned ``clearance`` [m] above the point where its feet, at
+        ``body_height`` below the hips, clear the highest terrain under its footprint.
+        """
+        mujoco.mj_resetData(self.model, self.data)
+        ground = self.terrain_height(x, y, radius=0.3)
+        z = ground + body_height + self.robot.foot_radius + clearance
+        d = self.data
+        d.qpos[self._root_qadr : self._root_qadr + 3] = (x, y, z)
+        d.qpos[self._root_qadr + 3 : self._root_qadr + 7] = (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2))
+        d.qpos[self._qadr] = q_joints
+        d.ctrl[self._act] = q_joints
+        mujoco.mj_forward(self.model, d)
+        self.diverged_reason = None
+
+    def set_joint_targets(self, q_target: np.ndarray) -> None:
+        """Set the position-servo targets (12,) [rad]."""
+        self.data.ctrl[self._act] = q_target
+
+    def step(self, nstep: int | None = None) -> None:
+        """Run ``nstep`` physics steps (default: one controller period).
+
+        Raises:
+            SimulationDivergedError: on a MuJoCo BADQACC/BADQVEL/BADQPOS warning or a
+                non-finite state. MuJoCo's automatic reset is disabled, so nothing is hidden.
+        """
+        if self.diverged_reason is not None:
+            raise SimulationDivergedError(f"already diverged ({self.diverged_reason}); reset first", self.time)
+        mujoco.mj_step(self.model, self.data, nstep=self.substeps if nstep is None else nstep)
+        warning = self.data.warning
+        for w in _DIVERGENCE_WARNINGS:
+            if warning[w].number > 0:
+                self.diverged_reason = f"MuJoCo {w.name} (first at index {warning[w].lastinfo})"
+                break
+        else:
+            if not (np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all()):
+                self.diverged_reason = "non-finite qpos or qvel"
+        if self.diverged_reason is not None:
+            raise SimulationDivergedError(self.diverged_reason, self.time)
+
+    def read(self) -> SensorReading:
+        """Read every robot sensor."""
+        s = self.data.sensordata
+        a = self._sensor
+        quat = s[a["body_quat"][0] : a["body_quat"][0] + 4].copy()
+        quat /= np.linalg.norm(quat)
+        return SensorReading(
+            time=self.time,
+            body_pos=s[a["body_pos"][0] : a["body_pos"][0] + 3].copy(),
+            body_quat=quat,
+            body_linvel=s[a["body_linvel"][0] : a["body_linvel"][0] + 3].copy(),
+            body_angvel=s[a["body_gyro"][0] : a["body_gyro"][0] + 3].copy(),
+            q=s[self._joint_pos_adr],
+            dq=s[self._joint_vel_adr],
+            foot_pos=s[self._foot_pos_adr].reshape(4, 3),
+            foot_vel=s[self._foot_vel_adr].reshape(4, 3),
+            foot_contact=(s[self._touch_adr] > CONTACT_FORCE_THRESHOLD).astype(float),
+        )
+
+    @property
+    def trunk_id(self) -> int:
+        """MuJoCo body id of the trunk."""
+        return self._trunk
+
+    def body_rotation(self) -> np.ndarray:
+        """(3, 3) trunk orientation, body to world."""
+        return self.data.xmat[self._trunk].reshape(3, 3)
+
+    def body_rpy(self) -> np.ndarray:
+        """(3,) trunk roll, pitch, yaw [rad]."""
+        return quat_to_rpy(self.data.xquat[self._trunk])

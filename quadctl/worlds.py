@@ -1,0 +1,213 @@
+"""MuJoCo worlds: the robot of ``models/robot.xml`` on flat ground or on generated terrain.
+
+:func:`build_world` makes a world for any terrain seed and level, so evaluation can use terrains
+never seen in training. Generated terrain is a heightfield over a floor plane, so a robot that
+walks past the heightfield's end keeps walking on the floor: it never falls off the world.
+:func:`load_world` loads a world file (``models/world_flat.xml``, ``models/world_train.xml`` or a
+user's file that includes ``models/robot.xml``).
+
+Physics settings, chosen by measurement (``benchmarks/bench.py``): 2 ms time step, implicit-fast
+integrator, pyramidal friction cones, Newton solver; contacts only between robot and terrain
+(contype/conaffinity, see ``models/robot.xml``); MuJoCo's automatic reset on divergence is
+disabled, so :mod:`quadctl.sim` detects and reports divergence instead.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from quadctl import paths
+from quadctl.errors import ConfigError, ModelStructureError
+from quadctl.terrain import DEFAULT_LEVEL, Heightfield, TerrainSpec, generate_terrain
+
+HFIELD_NAME = "terrain"
+FLOOR_Z = -0.001  # just below the heightfield's zero level, so the two never coincide [m]
+
+
+@dataclass(frozen=True)
+class PhysicsOptions:
+    """MuJoCo ``<option>`` settings written into generated worlds.
+
+    Attributes:
+        timestep: physics step [s].
+        integrator: MuJoCo integrator name.
+        cone: ``"pyramidal"`` or ``"elliptic"``.
+        iterations, ls_iterations: constraint-solver iteration limits.
+    """
+
+    timestep: float = 0.002
+    integrator: str = "implicitfast"
+    cone: str = "pyramidal"
+    iterations: int = 20
+    ls_iterations: int = 10
+
+    def __post_init__(self) -> None:
+        if not 0 < self.timestep <= 0.01:
+            raise ConfigError("PhysicsOptions", "timestep", self.timestep, "(0, 0.01] s")
+        if self.integrator not in ("Euler", "RK4", "implicit", "implicitfast"):
+            raise ConfigError("PhysicsOptions", "integrator", self.integrator, "Euler, RK4, implicit, implicitfast")
+        if self.cone not in ("pyramidal", "elliptic"):
+            raise ConfigError("PhysicsOptions", "cone", self.cone, "pyramidal, elliptic")
+
+    def xml(self) -> str:
+        return (
+            f'<option timestep="{self.timestep}" integrator="{self.integrator}" cone="{self.cone}" '
+            f'solver="Newton" iterations="{self.iterations}" ls_iterations="{self.ls_iterations}">\n'
+            '    <flag autoreset="disable"/>\n  </option>'
+        )
+
+
+class World(NamedTuple):
+    """A compiled world.
+
+    Attributes:
+        model: the MuJoCo model.
+        heightfield: the terrain, or None for flat ground.
+        source: a file path, or a description of the generated terrain.
+    """
+
+    model: mujoco.MjModel
+    heightfield: Heightfield | None
+    source: str
+
+
+_VISUAL = """  <visual>
+    <headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6"/>
+    <global offwidth="640" offheight="480"/>
+  </visual>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.35 0.4 0.45" rgb2="0.25 0.3 0.35" width="256" height="256"/>
+    <material name="grid" texture="grid" texrepeat="8 8" reflectance="0.0"/>
+  </asset>"""
+
+
+def _floor_xml() -> str:
+    return (
+        f'    <geom name="floor" type="plane" size="0 0 0.05" pos="0 0 {FLOOR_Z}" material="grid" '
+        'contype="0" conaffinity="1" condim="3" friction="0.9 0.02 0.001"/>'
+    )
+
+
+def world_xml(
+    terrain: TerrainSpec | None,
+    physics: PhysicsOptions | None = None,
+    robot_xml: Path | str = paths.ROBOT_MJCF_PATH,
+    hfield_file: str | None = None,
+) -> str:
+    """MJCF text of a world: floor, optional heightfield, and the included robot.
+
+    The heightfield's elevations are filled in by :func:`build_world` (or read from
+    ``hfield_file``, a MuJoCo binary heightfield, for world files on disk).
+    """
+    physics = physics if physics is not None else PhysicsOptions()
+    parts = ['<mujoco model="quadctl_world">', f'  <include file="{robot_xml}"/>', f"  {physics.xml()}", _VISUAL]
+    body = [_floor_xml()]
+    if terrain is not None and terrain.bump_height > 0:
+        nrow, ncol = terrain.shape
+        rx = 0.5 * (terrain.x_max - terrain.x_min)
+        cx = 0.5 * (terrain.x_max + terrain.x_min)
+        source = f'file="{hfield_file}"' if hfield_file else f'nrow="{nrow}" ncol="{ncol}"'
+        parts.append(
+            f'  <asset>\n    <hfield name="{HFIELD_NAME}" {source} '
+            f'size="{rx} {terrain.half_width} {terrain.bump_height} 0.05"/>\n  </asset>'
+        )
+        body.append(
+            f'    <geom name="terrain" type="hfield" hfield="{HFIELD_NAME}" pos="{cx} 0 0" '
+            'rgba="0.45 0.42 0.38 1" contype="0" conaffinity="1" condim="3" friction="0.9 0.02 0.001"/>'
+        )
+    parts += ["  <worldbody>", '    <light pos="0 0 3" dir="0 0 -1" directional="true"/>', *body, "  </worldbody>", "</mujoco>"]
+    return "\n".join(parts) + "\n"
+
+
+def _normalised(hf: Heightfield) -> np.ndarray:
+    top = hf.spec.bump_height
+    return (hf.heights / top).astype(np.float32).ravel() if top > 0 else np.zeros(hf.heights.size, np.float32)
+
+
+def set_terrain(model: mujoco.MjModel, hf: Heightfield) -> None:
+    """Write a heightfield's elevations into a compiled world with a heightfield of that shape."""
+    hid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_HFIELD, HFIELD_NAME)
+    if hid < 0:
+        raise ModelStructureError(f"world has no heightfield named {HFIELD_NAME!r}")
+    nrow, ncol = model.hfield_nrow[hid], model.hfield_ncol[hid]
+    if (nrow, ncol) != hf.heights.shape:
+        raise ModelStructureError(f"heightfield is {nrow}x{ncol}; terrain is {hf.heights.shape}")
+    if not np.isclose(model.hfield_size[hid, 2], hf.spec.bump_height):
+        raise ModelStructureError(
+            f"heightfield elevation scale {model.hfield_size[hid, 2]} m != terrain bump height {hf.spec.bump_height} m"
+        )
+    adr = model.hfield_adr[hid]
+    model.hfield_data[adr : adr + nrow * ncol] = _normalised(hf)
+
+
+def build_world(
+    seed: int = 0,
+    level: int = DEFAULT_LEVEL,
+    physics: PhysicsOptions | None = None,
+    spec: TerrainSpec | None = None,
+) -> World:
+    """A world with generated terrain ``(seed, level)``; level 0 is flat ground.
+
+    Args:
+        seed: terrain seed.
+        level: terrain level (see :mod:`quadctl.terrain`).
+        physics: physics options.
+        spec: a full terrain spec, overriding ``seed`` and ``level``.
+    """
+    spec = spec if spec is not None else TerrainSpec(seed=seed, level=level)
+    hf = generate_terrain(spec) if spec.bump_height > 0 else None
+    model = mujoco.MjModel.from_xml_string(world_xml(spec if hf is not None else None, physics))
+    if hf is not None:
+        set_terrain(model, hf)
+    return World(model, hf, f"generated terrain seed={spec.seed} level={spec.level}")
+
+
+def load_world(path: str | Path) -> World:
+    """Load a world XML file that includes ``models/robot.xml``.
+
+    When the world has a heightfield, its terrain is read back from the model as a
+    :class:`Heightfield` (for spawning above it).
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"world file not found: {p}")
+    model = mujoco.MjModel.from_xml_path(str(p))
+    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "trunk") < 0:
+        raise ModelStructureError(f"{p} has no body 'trunk': it must include models/robot.xml")
+    hid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_HFIELD, HFIELD_NAME)
+    hf = None
+    if hid >= 0:
+        gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "terrain")
+        nrow, ncol = int(model.hfield_nrow[hid]), int(model.hfield_ncol[hid])
+        rx, ry, top = (float(v) for v in model.hfield_size[hid, :3])
+        cx = float(model.geom_pos[gid, 0]) if gid >= 0 else 0.0
+        adr = model.hfield_adr[hid]
+        heights = model.hfield_data[adr : adr + nrow * ncol].reshape(nrow, ncol) * top
+        resolution = 2 * rx / (ncol - 1)
+        spec = TerrainSpec(
+            seed=0, level=DEFAULT_LEVEL, x_min=cx - rx, x_max=cx + rx, half_width=ry, resolution=resolution
+        )
+        hf = Heightfield(heights.astype(float), spec, float("nan"))
+    return World(model, hf, str(p))
+
+
+def write_world_files(models_dir: Path = paths.MODELS_DIR) -> None:
+    """Write ``world_flat.xml``, ``world_train.xml`` and its heightfield ``terrain_train.bin``.
+
+    The training world holds terrain seed 0 at the default level.
+    """
+    (models_dir / "world_flat.xml").write_text(world_xml(None, robot_xml="robot.xml"))
+    spec = TerrainSpec(seed=0, level=DEFAULT_LEVEL)
+    hf = generate_terrain(spec)
+    nrow, ncol = hf.heights.shape
+    with open(models_dir / "terrain_train.bin", "wb") as fh:
+        np.array([nrow, ncol], dtype=np.int32).tofile(fh)
+        hf.heights.astype(np.float32).tofile(fh)
+    (models_dir / "world_train.xml").write_text(
+        world_xml(spec, robot_xml="robot.xml", hfield_file="terrain_train.bin")
+    )
