@@ -6,8 +6,9 @@ Each call runs damped Gauss-Newton iterations. Iteration ``k`` solves the QP
     subject to  max(q_min - q, -step) <= dq <= min(q_max - q, step)
 
 where ``J`` (12x12, block diagonal with one 3x3 block per leg) is the foot-position Jacobian,
-``e`` (12,) the stacked foot-position error and ``lambda = damping + error_damping * ||e||^2``
-(Sugihara-style damping, which keeps unreachable targets well posed). The QP is built by
+``e`` (12,) the stacked foot-position error and, on each leg's block,
+``lambda_k = damping + error_damping * ||e_k||^2`` (Sugihara-style damping, which keeps
+unreachable targets well posed without slowing the legs that can reach theirs). The QP is built by
 :func:`build_qp` (so tests can inspect it) and solved by a :class:`QPBackend`; the default keeps one
 persistent OSQP problem and only updates its numbers between solves.
 
@@ -46,8 +47,9 @@ class IKConfig:
         max_iterations: Gauss-Newton iterations per solve.
         step_limit: largest joint change per iteration [rad].
         damping: constant Levenberg-Marquardt damping [m^2/rad^2].
-        error_damping: damping added per squared error [1/rad^2].
+        error_damping: damping added per squared foot error of the leg [1/rad^2].
         min_step: iterations stop when every joint moved less than this [rad].
+        min_improvement: iterations stop when no leg's error fell by more than this [m].
         solver: ``"osqp"`` (persistent problem) or any qpsolvers backend name (``"daqp"``, ...).
         extrapolate: start from ``2 q[t-1] - q[t-2]`` (first-order extrapolation of the last two
             solutions) instead of ``q[t-1]``; along a smooth trajectory this removes most of the
@@ -61,6 +63,7 @@ class IKConfig:
     damping: float = 1e-9
     error_damping: float = 0.1
     min_step: float = 1e-9
+    min_improvement: float = 1e-9
     solver: str = "osqp"
     osqp_eps: float = 1e-6
     extrapolate: bool = True
@@ -70,6 +73,7 @@ class IKConfig:
             "tolerance": (self.tolerance, "> 0 m"),
             "step_limit": (self.step_limit, "> 0 rad"),
             "min_step": (self.min_step, "> 0 rad"),
+            "min_improvement": (self.min_improvement, "> 0 m"),
             "osqp_eps": (self.osqp_eps, "> 0"),
         }
         for name, (value, allowed) in positive.items():
@@ -146,10 +150,11 @@ def build_qp(
         q_min, q_max: (12,) joint limits [rad].
         config: damping and step limit.
     """
-    lam = config.damping + config.error_damping * float(errors @ errors)
+    # Per-leg damping: an unreachable leg is damped hard without slowing the other legs.
+    e2_leg = (errors * errors).reshape(4, 3).sum(axis=1)
     jac_t = jacobian.T
     P = jac_t @ jacobian
-    P[_DIAG, _DIAG] += lam
+    P[_DIAG, _DIAG] += np.repeat(config.damping + config.error_damping * e2_leg, 3)
     g = -(jac_t @ errors)
     lb = np.maximum(q_min - q, -config.step_limit)
     ub = np.minimum(q_max - q, config.step_limit)
@@ -387,8 +392,8 @@ class WholeLegIK:
             self._clip(q)
             kin.update(q)
             errors = target_flat - kin.foot_positions().ravel()
-            err_leg = _leg_errors(errors)
-            if np.abs(sol.x).max() < cfg.min_step:
+            err_prev, err_leg = err_leg, _leg_errors(errors)
+            if np.abs(sol.x).max() < cfg.min_step or (err_prev - err_leg).max() < cfg.min_improvement:
                 status = "converged" if err_leg.max() <= cfg.tolerance else "stationary"
                 break
         reached = err_leg <= cfg.tolerance

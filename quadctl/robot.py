@@ -134,9 +134,9 @@ def _leg_geometry(model: pin.Model, leg: str) -> LegGeometry:
         raise ModelStructureError(
             f"leg {leg}: joint axes {axes} are not the serial abduction-flexion-knee layout {expected}"
         )
-    foot_id = model.getFrameId(f"{leg}_foot")
-    if foot_id >= model.nframes:
+    if not model.existFrame(f"{leg}_foot"):
         raise ModelStructureError(f"URDF has no frame {leg}_foot")
+    foot_id = model.getFrameId(f"{leg}_foot")
     foot = model.frames[foot_id]
     for pl in placements + [foot.placement]:
         if not np.allclose(pl.rotation, np.eye(3), atol=1e-12):
@@ -190,6 +190,9 @@ def check_agreement(
     if abs(pin_mass - mj_mass) > 1e-9:
         raise ModelMismatchError("total mass", f"URDF {pin_mass:.6f} kg vs MJCF {mj_mass:.6f} kg")
 
+    for f in FOOT_FRAMES:
+        if not pin_model.existFrame(f):
+            raise ModelStructureError(f"URDF has no foot frame {f!r} (a link or fixed joint frame)")
     foot_ids = [pin_model.getFrameId(f) for f in FOOT_FRAMES]
     site_ids = [_mj_name_id(mj_model, mujoco.mjtObj.mjOBJ_SITE, f) for f in FOOT_FRAMES]
     pin_data = pin_model.createData()
@@ -239,7 +242,10 @@ def load_robot(
         if not p.is_file():
             raise FileNotFoundError(f"robot model file not found: {p}")
     pin_model = pin.buildModelFromUrdf(str(urdf))
-    mj_model = mujoco.MjModel.from_xml_path(str(mjcf))
+    try:
+        mj_model = mujoco.MjModel.from_xml_path(str(mjcf))
+    except ValueError as exc:
+        raise ModelStructureError(f"MuJoCo cannot load {mjcf}: {exc}") from exc
     if check:
         check_agreement(pin_model, mj_model)
 

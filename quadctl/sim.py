@@ -107,6 +107,7 @@ class Simulation:
         self._touch_adr = np.array([self._sensor[f"{leg}_foot_touch"][0] for leg in LEG_NAMES])
         self._foot_sites = [self._id(mujoco.mjtObj.mjOBJ_SITE, f) for f in FOOT_FRAMES]
         self.diverged_reason: str | None = None
+        self._stale = True
 
     def _id(self, objtype: mujoco.mjtObj, name: str) -> int:
         idx = mujoco.mj_name2id(self.model, objtype, name)
@@ -160,6 +161,7 @@ class Simulation:
         d.qpos[self._qadr] = q_joints
         d.ctrl[self._act] = q_joints
         mujoco.mj_forward(self.model, d)
+        self._stale = False
         self.diverged_reason = None
 
     def set_joint_targets(self, q_target: np.ndarray) -> None:
@@ -176,6 +178,7 @@ class Simulation:
         if self.diverged_reason is not None:
             raise SimulationDivergedError(f"already diverged ({self.diverged_reason}); reset first", self.time)
         mujoco.mj_step(self.model, self.data, nstep=self.substeps if nstep is None else nstep)
+        self._stale = True
         warning = self.data.warning
         for w in _DIVERGENCE_WARNINGS:
             if warning[w].number > 0:
@@ -188,7 +191,15 @@ class Simulation:
             raise SimulationDivergedError(self.diverged_reason, self.time)
 
     def read(self) -> SensorReading:
-        """Read every robot sensor."""
+        """Read every robot sensor at the current state.
+
+        ``mj_step`` evaluates sensors before it integrates, so after a step they describe the
+        state one physics step earlier; one ``mj_forward`` brings them up to date (once per
+        read, about 5 % of a 10-substep control period).
+        """
+        if self._stale:
+            mujoco.mj_forward(self.model, self.data)
+            self._stale = False
         s = self.data.sensordata
         a = self._sensor
         quat = s[a["body_quat"][0] : a["body_quat"][0] + 4].copy()
@@ -213,8 +224,10 @@ class Simulation:
 
     def body_rotation(self) -> np.ndarray:
         """(3, 3) trunk orientation, body to world."""
+        if self._stale:
+            self.read()
         return self.data.xmat[self._trunk].reshape(3, 3)
 
     def body_rpy(self) -> np.ndarray:
-        """(3,) trunk roll, pitch, yaw [rad]."""
-        return quat_to_rpy(self.data.xquat[self._trunk])
+        """(3,) trunk roll, pitch, yaw [rad], from the free joint's current orientation."""
+        return quat_to_rpy(self.data.qpos[self._root_qadr + 3 : self._root_qadr + 7])

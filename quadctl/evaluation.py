@@ -1,0 +1,174 @@
+"""Trials and their metrics, shared by the examples, training, evaluation and tests.
+
+Every controller is run through the same environment (:class:`~quadctl.envs.AdaptiveGaitEnv` or
+:class:`~quadctl.envs.ResidualWalkEnv`), so baseline and learned rows see identical spawning,
+settling, rates and fall detection; the baseline is the environment with a zero action, which
+equals the baseline controller exactly.
+
+Metrics use simulated time. Distance is measured along the robot's initial heading, lateral
+drift across it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from quadctl.envs.base import QuadrupedWalkEnv
+from quadctl.sim import quat_to_rpy
+
+#: Standard gravity [m/s^2], for the Froude number.
+GRAVITY = 9.81
+#: A trunk lower than this above the terrain under it counts as a fall [m].
+FALL_HEIGHT = 0.05
+
+Policy = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass
+class TrialResult:
+    """One trial.
+
+    Attributes:
+        distance: displacement along the initial heading [m].
+        speed: distance over simulated duration [m/s].
+        lateral_drift: |displacement across the initial heading| [m].
+        max_tilt_deg: largest |roll| or |pitch| [deg].
+        fell: the trunk tipped over 60 deg, dropped to the ground, or the physics diverged.
+        duration: simulated time walked [s].
+        terrain_seed: terrain of the trial (None for a world file).
+        t, x: (n,) simulated time [s] and distance along the heading [m], for plots.
+        ik_failures: IK ticks that held the last targets.
+    """
+
+    distance: float
+    speed: float
+    lateral_drift: float
+    max_tilt_deg: float
+    fell: bool
+    duration: float
+    terrain_seed: int | None
+    ik_failures: int
+    t: list[float] = field(default_factory=list, repr=False)
+    x: list[float] = field(default_factory=list, repr=False)
+
+    def summary(self) -> dict:
+        d = asdict(self)
+        d.pop("t")
+        d.pop("x")
+        return d
+
+
+def zero_policy(env: QuadrupedWalkEnv) -> Policy:
+    """The policy whose action leaves the baseline untouched."""
+    zero = np.zeros(env.action_space.shape, dtype=np.float32)
+    return lambda obs: zero
+
+
+def run_trial(
+    env: QuadrupedWalkEnv,
+    policy: Policy,
+    seconds: float = 17.0,
+    seed: int | None = None,
+    terrain_seed: int | None = None,
+    randomize: bool = True,
+    on_step: Callable[[QuadrupedWalkEnv], None] | None = None,
+) -> TrialResult:
+    """Run one trial of ``seconds`` simulated seconds (or until a fall).
+
+    Args:
+        env: the environment (its episode limit must be at least ``seconds``).
+        policy: maps an observation to an action.
+        seconds: trial length in simulated time [s].
+        seed: reset seed (start perturbation).
+        terrain_seed: terrain to use, when the environment draws from a terrain pool.
+        randomize: perturb start position and heading.
+        on_step: called after every step (for video frames, say).
+    """
+    options: dict = {"randomize": randomize}
+    if terrain_seed is not None:
+        options["terrain_seed"] = int(terrain_seed)
+    obs, info = env.reset(seed=seed, options=options)
+    sim = env.sim
+    start = sim.read()
+    yaw0 = float(quat_to_rpy(start.body_quat)[2])
+    heading = np.array([np.cos(yaw0), np.sin(yaw0)])
+    normal = np.array([-heading[1], heading[0]])
+    p0 = start.body_pos[:2].copy()
+    t0 = sim.time
+    ts, xs = [0.0], [0.0]
+    max_tilt = 0.0
+    fell = False
+    steps = int(round(seconds / env.dt_policy))
+    for _ in range(steps):
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        r = sim.read()
+        rpy = quat_to_rpy(r.body_quat)
+        max_tilt = max(max_tilt, float(np.degrees(np.abs(rpy[:2]).max())))
+        d = r.body_pos[:2] - p0
+        ts.append(sim.time - t0)
+        xs.append(float(d @ heading))
+        if on_step is not None:
+            on_step(env)
+        low = r.body_pos[2] - sim.terrain_height(r.body_pos[0], r.body_pos[1]) < FALL_HEIGHT
+        if terminated or info.get("diverged") or low:
+            fell = True
+            break
+        if truncated:
+            break
+    d = sim.read().body_pos[:2] - p0
+    duration = sim.time - t0
+    distance = float(d @ heading)
+    return TrialResult(
+        distance=distance,
+        speed=distance / duration if duration > 0 else 0.0,
+        lateral_drift=float(abs(d @ normal)),
+        max_tilt_deg=max_tilt,
+        fell=fell,
+        duration=duration,
+        terrain_seed=env.current_terrain_seed,
+        ik_failures=int(info.get("ik_failures", 0)),
+        t=ts,
+        x=xs,
+    )
+
+
+@dataclass
+class RowSummary:
+    """Statistics of one controller-terrain row over its trials."""
+
+    controller: str
+    terrain: str
+    trials: int
+    distance_mean: float
+    distance_std: float
+    distance_min: float
+    speed_mean: float
+    falls: int
+    lateral_drift_mean: float
+    drift_ratio: float
+    froude: float
+    max_tilt_deg: float
+
+    @classmethod
+    def from_trials(cls, controller: str, terrain: str, trials: list[TrialResult], hip_height: float) -> RowSummary:
+        dist = np.array([t.distance for t in trials])
+        speed = np.array([t.speed for t in trials])
+        drift = np.array([t.lateral_drift for t in trials])
+        v = float(speed.mean())
+        return cls(
+            controller=controller,
+            terrain=terrain,
+            trials=len(trials),
+            distance_mean=float(dist.mean()),
+            distance_std=float(dist.std()),
+            distance_min=float(dist.min()),
+            speed_mean=v,
+            falls=int(sum(t.fell for t in trials)),
+            lateral_drift_mean=float(drift.mean()),
+            drift_ratio=float(drift.sum() / max(abs(dist).sum(), 1e-9)),
+            froude=v * abs(v) / (GRAVITY * hip_height),
+            max_tilt_deg=float(max(t.max_tilt_deg for t in trials)),
+        )

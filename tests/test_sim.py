@@ -1,0 +1,108 @@
+"""Simulation layer: spawning, sensors, divergence detection, and the baseline walking."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from quadctl import paths
+from quadctl.controller import BaselineController
+from quadctl.envs import AdaptiveGaitEnv
+from quadctl.errors import SimulationDivergedError
+from quadctl.evaluation import run_trial, zero_policy
+from quadctl.gait import GaitParams
+from quadctl.sim import Simulation, quat_to_rpy
+from quadctl.terrain import HARDEST_LEVEL
+from quadctl.worlds import build_world, load_world
+
+
+def _standing_sim(robot, world):
+    sim = Simulation(world.model, robot, world.heightfield, substeps_per_control=10)
+    c = BaselineController(robot)
+    q0 = c.standing_targets().q_target
+    return sim, c, q0
+
+
+def test_robot_spawns_above_the_terrain(robot):
+    world = build_world(seed=4, level=HARDEST_LEVEL)
+    sim, _, q0 = _standing_sim(robot, world)
+    for x in (0.0, 2.5, 7.0):
+        sim.reset(q0, x=x, y=0.3, yaw=0.4)
+        d = sim.data
+        # No penetration at spawn: every contact the collision detector reports is a near miss.
+        assert all(d.contact[i].dist > -1e-4 for i in range(d.ncon))
+        feet = sim.read().foot_pos
+        for p in feet:
+            assert p[2] - robot.foot_radius > sim.terrain_height(p[0], p[1]) - 1e-4
+
+
+def test_sensors_hold_the_simulator_state(robot):
+    world = load_world(paths.WORLD_FLAT_PATH)
+    sim, c, q0 = _standing_sim(robot, world)
+    sim.reset(q0, yaw=0.3)
+    sim.step(50)
+    r = sim.read()
+    d = sim.data
+    np.testing.assert_allclose(r.body_pos, d.xpos[sim.trunk_id], atol=1e-12)
+    np.testing.assert_allclose(r.body_quat, d.xquat[sim.trunk_id] / np.linalg.norm(d.xquat[sim.trunk_id]), atol=1e-9)
+    np.testing.assert_allclose(r.q, d.qpos[7:19], atol=1e-12)
+    np.testing.assert_allclose(r.dq, d.qvel[6:18], atol=1e-12)
+    for k, name in enumerate(("FL_foot", "FR_foot", "RL_foot", "RR_foot")):
+        sid = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_SITE, name)
+        np.testing.assert_allclose(r.foot_pos[k], d.site_xpos[sid], atol=1e-12)
+    assert r.foot_contact.tolist() == [1.0, 1.0, 1.0, 1.0]  # standing
+    assert quat_to_rpy(r.body_quat)[2] == pytest.approx(0.3, abs=0.02)
+
+
+def test_divergence_is_reported_not_reset(robot):
+    world = build_world(seed=0)
+    sim, _, q0 = _standing_sim(robot, world)
+    sim.reset(q0)
+    sim.data.qvel[:] = 1e12
+    with pytest.raises(SimulationDivergedError, match="BADQ|non-finite"):
+        sim.step()
+    assert sim.time > 0  # not silently reset to t = 0
+    with pytest.raises(SimulationDivergedError, match="reset first"):
+        sim.step()
+
+
+def test_nan_control_is_caught(robot):
+    world = build_world(seed=0)
+    sim, _, q0 = _standing_sim(robot, world)
+    sim.reset(q0)
+    sim.data.qpos[0] = np.nan
+    with pytest.raises(SimulationDivergedError):
+        sim.step()
+
+
+def test_baseline_moves_forward_on_flat_ground(robot):
+    world = load_world(paths.WORLD_FLAT_PATH)
+    sim, c, q0 = _standing_sim(robot, world)
+    sim.reset(q0)
+    c.reset(q0)
+    x0 = sim.read().body_pos[0]
+    for _ in range(150):  # 3 s at 50 Hz
+        out = c.step(sim.dt_control, sim.body_rpy())
+        sim.set_joint_targets(out.q_target)
+        sim.step()
+    assert sim.read().body_pos[0] - x0 > 0.5
+
+
+def test_baseline_walks_30_s_on_flat_ground_straight_at_half_nominal_speed_or_more(robot):
+    env = AdaptiveGaitEnv(model_path=paths.WORLD_FLAT_PATH, episode_seconds=31.0)
+    trial = run_trial(env, zero_policy(env), seconds=30.0, seed=0, randomize=False)
+    assert not trial.fell
+    assert trial.duration == pytest.approx(30.0, abs=0.05)
+    assert trial.speed >= 0.5 * GaitParams().nominal_speed()
+    assert trial.lateral_drift <= 0.05 * trial.distance
+
+
+def test_baseline_does_not_fall_on_default_rough_terrain_in_10_trials():
+    env = AdaptiveGaitEnv(terrain_seeds=list(range(1000, 1010)), episode_seconds=18.0)
+    speeds = []
+    for i in range(10):
+        trial = run_trial(env, zero_policy(env), seconds=17.0, seed=i, terrain_seed=1000 + i)
+        assert not trial.fell, f"fell on terrain {1000 + i}"
+        speeds.append(trial.speed)
+    assert min(speeds) > 0.05  # it walks; the speed itself is reported by examples/walk_baseline.py
