@@ -1,5 +1,5 @@
 <!-- quadctl 12-DOF quadruped for MuJoCo. Same robot as urdf/quadruped.urdf (checked on load by quadctl.robot).
-     Position actuators model a Dynamixel XM430-W210-class servo: kp 20 N m/rad, kv 0.3 N m s/rad,
+     Position actuators model a high-speed digital servo (3 N m, 12 rad/s): kp 20 N m/rad, kv 0.3 N m s/rad,
      3.0 N m torque limit, 0.005 kg m^2 reflected rotor inertia (armature).
      Robot geoms have contype 1, conaffinity 0 and terrain geoms contype 0, conaffinity 1, so the only
      contacts are robot-terrain. Include this file from a world file; the world sets <option>. -->

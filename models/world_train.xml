@@ -8,7 +8,8 @@
     <global offwidth="640" offheight="480"/>
   </visual>
   <asset>
-    <texture name="grid" type="2d" builtin="checker" rgb1="0.35 0.4 0.45" rgb2="0.25 0.3 0.35" width="256" height="256"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.35 0.4 0.45" rgb2="0.25 0.3 0.35"
+      width="256" height="256"/>
     <material name="grid" texture="grid" texrepeat="8 8" reflectance="0.0"/>
   </asset>
   <asset>

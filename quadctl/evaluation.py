@@ -101,7 +101,7 @@ def run_trial(
     ts, xs = [0.0], [0.0]
     max_tilt = 0.0
     fell = False
-    steps = int(round(seconds / env.dt_policy))
+    steps = round(seconds / env.dt_policy)
     for _ in range(steps):
         obs, _, terminated, truncated, info = env.step(policy(obs))
         r = sim.read()

@@ -17,9 +17,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields, replace
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
+import yaml
 
 from quadctl.errors import ConfigError
 from quadctl.robot import LEG_NAMES, Robot
@@ -236,3 +238,37 @@ class TrotGait:
         p[:, 0] += np.where(swing, x_swing, half - length * progress)
         p[:, 2] = np.where(swing, z_swing, 0.0) - params.body_height
         return GaitState(p, swing, leg_phase, progress)
+
+
+def save_gait(path: str | Path, name: str, params: GaitParams, source: dict | None = None) -> Path:
+    """Write a named gait configuration (YAML), loadable by :func:`load_gait`.
+
+    The file holds ``name``, a ``gait`` mapping of :class:`GaitParams` fields, and ``source``
+    (how the parameters were obtained). It is written to a temporary file and renamed.
+    """
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.with_suffix(p.suffix + ".partial")
+    tmp.write_text(yaml.safe_dump({"name": name, "gait": params.to_dict(), "source": source or {}}, sort_keys=False))
+    tmp.replace(p)
+    return p
+
+
+def load_gait(path: str | Path) -> GaitParams:
+    """Read the ``gait`` mapping of a gait configuration file (see :func:`save_gait`)."""
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"gait configuration not found: {p}")
+    data = yaml.safe_load(p.read_text()) or {}
+    if not isinstance(data, dict) or "gait" not in data:
+        raise ConfigError("gait file", "gait", None, f"a 'gait' mapping in {p}")
+    return GaitParams.from_dict(data["gait"])
+
+
+def resolve_gait(gait: GaitParams | dict | str | Path | None) -> GaitParams | None:
+    """Accept parameters, a mapping of them, or a gait YAML path."""
+    if gait is None or isinstance(gait, GaitParams):
+        return gait
+    if isinstance(gait, dict):
+        return GaitParams.from_dict(gait)
+    return load_gait(gait)

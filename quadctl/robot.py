@@ -138,7 +138,7 @@ def _leg_geometry(model: pin.Model, leg: str) -> LegGeometry:
         raise ModelStructureError(f"URDF has no frame {leg}_foot")
     foot_id = model.getFrameId(f"{leg}_foot")
     foot = model.frames[foot_id]
-    for pl in placements + [foot.placement]:
+    for pl in [*placements, foot.placement]:
         if not np.allclose(pl.rotation, np.eye(3), atol=1e-12):
             raise ModelStructureError(f"leg {leg}: rotated joint placements are not supported")
     return LegGeometry(

@@ -71,7 +71,12 @@ class TerrainSpec:
         if not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
             raise ConfigError("TerrainSpec", "seed", self.seed, "integer >= 0")
         if not self.x_max - self.x_min > 2 * self.edge_fade:
-            raise ConfigError("TerrainSpec", "x_max", self.x_max, f"> x_min + 2 edge_fade = {self.x_min + 2 * self.edge_fade}")
+            raise ConfigError(
+                "TerrainSpec",
+                "x_max",
+                self.x_max,
+                f"> x_min + 2 edge_fade = {self.x_min + 2 * self.edge_fade}",
+            )
         for name in ("hip_height", "half_width", "resolution"):
             if not getattr(self, name) > 0:
                 raise ConfigError("TerrainSpec", name, getattr(self, name), "> 0 m")
@@ -84,8 +89,8 @@ class TerrainSpec:
     @property
     def shape(self) -> tuple[int, int]:
         """(nrow, ncol): rows along y, columns along x (MuJoCo's heightfield layout)."""
-        ncol = int(round((self.x_max - self.x_min) / self.resolution)) + 1
-        nrow = int(round(2 * self.half_width / self.resolution)) + 1
+        ncol = round((self.x_max - self.x_min) / self.resolution) + 1
+        nrow = round(2 * self.half_width / self.resolution) + 1
         return nrow, ncol
 
 
@@ -150,9 +155,11 @@ def _edge_window(spec: TerrainSpec, shape: tuple[int, int]) -> np.ndarray:
     nrow, ncol = shape
     x = np.arange(ncol) * spec.resolution
     y = np.arange(nrow) * spec.resolution
+
     def ramp(d: np.ndarray) -> np.ndarray:
         t = np.clip(d / spec.edge_fade, 0.0, 1.0)
         return t * t * (3 - 2 * t)
+
     wx = ramp(np.minimum(x, x[-1] - x))
     wy = ramp(np.minimum(y, y[-1] - y))
     return wy[:, None] * wx[None, :]

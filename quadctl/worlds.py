@@ -81,7 +81,8 @@ _VISUAL = """  <visual>
     <global offwidth="640" offheight="480"/>
   </visual>
   <asset>
-    <texture name="grid" type="2d" builtin="checker" rgb1="0.35 0.4 0.45" rgb2="0.25 0.3 0.35" width="256" height="256"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.35 0.4 0.45" rgb2="0.25 0.3 0.35"
+      width="256" height="256"/>
     <material name="grid" texture="grid" texrepeat="8 8" reflectance="0.0"/>
   </asset>"""
 
@@ -105,7 +106,12 @@ def world_xml(
     ``hfield_file``, a MuJoCo binary heightfield, for world files on disk).
     """
     physics = physics if physics is not None else PhysicsOptions()
-    parts = ['<mujoco model="quadctl_world">', f'  <include file="{robot_xml}"/>', f"  {physics.xml()}", _VISUAL]
+    parts = [
+        '<mujoco model="quadctl_world">',
+        f'  <include file="{robot_xml}"/>',
+        f"  {physics.xml()}",
+        _VISUAL,
+    ]
     body = [_floor_xml()]
     if terrain is not None and terrain.bump_height > 0:
         nrow, ncol = terrain.shape
@@ -120,7 +126,13 @@ def world_xml(
             f'    <geom name="terrain" type="hfield" hfield="{HFIELD_NAME}" pos="{cx} 0 0" '
             'rgba="0.45 0.42 0.38 1" contype="0" conaffinity="1" condim="3" friction="0.9 0.02 0.001"/>'
         )
-    parts += ["  <worldbody>", '    <light pos="0 0 3" dir="0 0 -1" directional="true"/>', *body, "  </worldbody>", "</mujoco>"]
+    parts += [
+        "  <worldbody>",
+        '    <light pos="0 0 3" dir="0 0 -1" directional="true"/>',
+        *body,
+        "  </worldbody>",
+        "</mujoco>",
+    ]
     return "\n".join(parts) + "\n"
 
 
@@ -208,6 +220,4 @@ def write_world_files(models_dir: Path = paths.MODELS_DIR) -> None:
     with open(models_dir / "terrain_train.bin", "wb") as fh:
         np.array([nrow, ncol], dtype=np.int32).tofile(fh)
         hf.heights.astype(np.float32).tofile(fh)
-    (models_dir / "world_train.xml").write_text(
-        world_xml(spec, robot_xml="robot.xml", hfield_file="terrain_train.bin")
-    )
+    (models_dir / "world_train.xml").write_text(world_xml(spec, robot_xml="robot.xml", hfield_file="terrain_train.bin"))

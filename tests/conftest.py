@@ -2,6 +2,14 @@
 
 from __future__ import annotations
 
+import ctypes.util
+import os
+
+# Headless rendering: use OSMesa when it is installed and no GL backend was chosen (this must
+# happen before mujoco is imported).
+if "MUJOCO_GL" not in os.environ and ctypes.util.find_library("OSMesa"):
+    os.environ["MUJOCO_GL"] = "osmesa"
+
 import pytest
 
 from quadctl.robot import Robot, load_robot

@@ -94,7 +94,7 @@ def test_params_validation_and_round_trip():
         GaitParams(cycle_time=0.0)
     with pytest.raises(ConfigError, match="step_height"):
         GaitParams(step_height=float("nan"))
-    with pytest.raises(ConfigError, match="unknown_key|one of"):
+    with pytest.raises(ConfigError, match=r"unknown_key.*one of"):
         GaitParams.from_dict({"unknown_key": 1.0})
     assert GaitParams.from_dict(PARAMS.to_dict()) == PARAMS
     assert GaitParams.from_array(PARAMS.as_array()) == PARAMS

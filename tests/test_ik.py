@@ -56,8 +56,16 @@ def test_warm_started_gait_trajectory_converges_in_few_iterations(robot):
     iterations = []
     for i in range(400):
         phase = 2 * np.pi * i / 20
-        offset = np.array([[0.03 * np.cos(phase + np.pi * (k in (1, 2))), 0.0,
-                            0.03 * max(0.0, np.sin(phase + np.pi * (k in (1, 2))))] for k in range(4)])
+        offset = np.array(
+            [
+                [
+                    0.03 * np.cos(phase + np.pi * (k in (1, 2))),
+                    0.0,
+                    0.03 * max(0.0, np.sin(phase + np.pi * (k in (1, 2)))),
+                ]
+                for k in range(4)
+            ]
+        )
         res = ik.solve(base + offset)
         assert res.converged
         assert np.abs(forward_kinematics(robot, res.q) - (base + offset)).max() <= 5e-5
@@ -204,8 +212,14 @@ def test_osqp_fast_path_equals_public_api(robot):
     for i in range(10):
         q = robot.random_configuration(rng)
         kin.update(q)
-        pb = build_qp(kin.stacked_jacobian().copy(), rng.normal(scale=0.05, size=12), q, robot.q_min,
-                      robot.q_max, IKConfig())
+        pb = build_qp(
+            kin.stacked_jacobian().copy(),
+            rng.normal(scale=0.05, size=12),
+            q,
+            robot.q_min,
+            robot.q_max,
+            IKConfig(),
+        )
         a = fast.solve(pb)
         if i == 0:
             public.solve(pb)
@@ -218,7 +232,7 @@ def test_osqp_fast_path_equals_public_api(robot):
 
 def test_qpsolvers_backend_agrees_with_osqp(robot):
     rng = np.random.default_rng(2)
-    qs, targets = _random_reachable_targets(robot, rng, 50)
+    _qs, targets = _random_reachable_targets(robot, rng, 50)
     osqp_ik = WholeLegIK(robot)
     daqp_ik = WholeLegIK(robot, IKConfig(solver="daqp"))
     for target in targets:

@@ -53,7 +53,9 @@ def _write_modified_urdf(tmp_path, old, new):
 
 
 def test_mismatched_link_length_is_reported(tmp_path):
-    urdf = _write_modified_urdf(tmp_path, '<origin xyz="0 0 -0.12" rpy="0 0 0"/>', '<origin xyz="0 0 -0.1201" rpy="0 0 0"/>')
+    urdf = _write_modified_urdf(
+        tmp_path, '<origin xyz="0 0 -0.12" rpy="0 0 0"/>', '<origin xyz="0 0 -0.1201" rpy="0 0 0"/>'
+    )
     with pytest.raises(ModelMismatchError, match="position of FL_foot"):
         load_robot(urdf_path=urdf)
 
@@ -81,7 +83,7 @@ def test_broken_mjcf_is_reported_with_its_path(tmp_path):
 
 
 def test_missing_file_raises_file_not_found(tmp_path):
-    with pytest.raises(FileNotFoundError, match="nothing.urdf"):
+    with pytest.raises(FileNotFoundError, match=r"nothing\.urdf"):
         load_robot(urdf_path=tmp_path / "nothing.urdf")
 
 

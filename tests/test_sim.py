@@ -39,7 +39,7 @@ def test_robot_spawns_above_the_terrain(robot):
 
 def test_sensors_hold_the_simulator_state(robot):
     world = load_world(paths.WORLD_FLAT_PATH)
-    sim, c, q0 = _standing_sim(robot, world)
+    sim, _c, q0 = _standing_sim(robot, world)
     sim.reset(q0, yaw=0.3)
     sim.step(50)
     r = sim.read()
@@ -60,7 +60,7 @@ def test_divergence_is_reported_not_reset(robot):
     sim, _, q0 = _standing_sim(robot, world)
     sim.reset(q0)
     sim.data.qvel[:] = 1e12
-    with pytest.raises(SimulationDivergedError, match="BADQ|non-finite"):
+    with pytest.raises(SimulationDivergedError, match=r"BADQ|non-finite"):
         sim.step()
     assert sim.time > 0  # not silently reset to t = 0
     with pytest.raises(SimulationDivergedError, match="reset first"):

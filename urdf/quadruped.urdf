@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- quadctl 12-DOF quadruped (about 2.4 kg). Kinematic source for Pinocchio.
-     Servo class: Dynamixel XM430-W210-like, 3.0 N m stall torque, 8 rad/s no-load speed.
+     Servo class: high-speed digital servo, 3.0 N m stall torque, 12 rad/s (115 rpm) no-load speed.
      models/robot.xml describes the same robot for MuJoCo; quadctl.robot checks that they agree. -->
 <robot name="quadctl_quadruped">
   <link name="base_link">
@@ -15,21 +15,21 @@
     <child link="FL_hip"/>
     <origin xyz="0.12 0.05 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.6" upper="0.6" effort="3" velocity="8"/>
+    <limit lower="-0.6" upper="0.6" effort="3" velocity="12"/>
   </joint>
   <joint name="FL_hip_flex" type="revolute">
     <parent link="FL_hip"/>
     <child link="FL_thigh"/>
     <origin xyz="0 0.045 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.2" upper="2.4" effort="3" velocity="8"/>
+    <limit lower="-1.2" upper="2.4" effort="3" velocity="12"/>
   </joint>
   <joint name="FL_knee" type="revolute">
     <parent link="FL_thigh"/>
     <child link="FL_shank"/>
     <origin xyz="0 0 -0.12" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.6" upper="-0.35" effort="3" velocity="8"/>
+    <limit lower="-2.6" upper="-0.35" effort="3" velocity="12"/>
   </joint>
   <link name="FL_hip">
     <inertial>
@@ -69,21 +69,21 @@
     <child link="FR_hip"/>
     <origin xyz="0.12 -0.05 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.6" upper="0.6" effort="3" velocity="8"/>
+    <limit lower="-0.6" upper="0.6" effort="3" velocity="12"/>
   </joint>
   <joint name="FR_hip_flex" type="revolute">
     <parent link="FR_hip"/>
     <child link="FR_thigh"/>
     <origin xyz="0 -0.045 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.2" upper="2.4" effort="3" velocity="8"/>
+    <limit lower="-1.2" upper="2.4" effort="3" velocity="12"/>
   </joint>
   <joint name="FR_knee" type="revolute">
     <parent link="FR_thigh"/>
     <child link="FR_shank"/>
     <origin xyz="0 0 -0.12" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.6" upper="-0.35" effort="3" velocity="8"/>
+    <limit lower="-2.6" upper="-0.35" effort="3" velocity="12"/>
   </joint>
   <link name="FR_hip">
     <inertial>
@@ -123,21 +123,21 @@
     <child link="RL_hip"/>
     <origin xyz="-0.12 0.05 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.6" upper="0.6" effort="3" velocity="8"/>
+    <limit lower="-0.6" upper="0.6" effort="3" velocity="12"/>
   </joint>
   <joint name="RL_hip_flex" type="revolute">
     <parent link="RL_hip"/>
     <child link="RL_thigh"/>
     <origin xyz="0 0.045 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.2" upper="2.4" effort="3" velocity="8"/>
+    <limit lower="-1.2" upper="2.4" effort="3" velocity="12"/>
   </joint>
   <joint name="RL_knee" type="revolute">
     <parent link="RL_thigh"/>
     <child link="RL_shank"/>
     <origin xyz="0 0 -0.12" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.6" upper="-0.35" effort="3" velocity="8"/>
+    <limit lower="-2.6" upper="-0.35" effort="3" velocity="12"/>
   </joint>
   <link name="RL_hip">
     <inertial>
@@ -177,21 +177,21 @@
     <child link="RR_hip"/>
     <origin xyz="-0.12 -0.05 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.6" upper="0.6" effort="3" velocity="8"/>
+    <limit lower="-0.6" upper="0.6" effort="3" velocity="12"/>
   </joint>
   <joint name="RR_hip_flex" type="revolute">
     <parent link="RR_hip"/>
     <child link="RR_thigh"/>
     <origin xyz="0 -0.045 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.2" upper="2.4" effort="3" velocity="8"/>
+    <limit lower="-1.2" upper="2.4" effort="3" velocity="12"/>
   </joint>
   <joint name="RR_knee" type="revolute">
     <parent link="RR_thigh"/>
     <child link="RR_shank"/>
     <origin xyz="0 0 -0.12" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.6" upper="-0.35" effort="3" velocity="8"/>
+    <limit lower="-2.6" upper="-0.35" effort="3" velocity="12"/>
   </joint>
   <link name="RR_hip">
     <inertial>

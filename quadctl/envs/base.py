@@ -49,7 +49,7 @@ import numpy as np
 from quadctl import paths
 from quadctl.controller import DEFAULT_RESIDUAL_SCALE, AdaptiveController
 from quadctl.errors import ActionError, ConfigError, SimulationDivergedError, UnknownNameError
-from quadctl.gait import PARAM_NAMES, GaitParams, GaitRanges
+from quadctl.gait import PARAM_NAMES, GaitParams, GaitRanges, resolve_gait
 from quadctl.robot import Robot, load_robot
 from quadctl.sim import SensorReading, Simulation, quat_to_rpy
 from quadctl.terrain import DEFAULT_LEVEL, TerrainSpec, generate_terrain
@@ -114,7 +114,7 @@ class QuadrupedWalkEnv(gym.Env):
     def __init__(
         self,
         model_path: str | Path | None = None,
-        gait_params: GaitParams | dict[str, float] | None = None,
+        gait_params: GaitParams | dict[str, float] | str | Path | None = None,
         residual_scale: float = DEFAULT_RESIDUAL_SCALE,
         max_episode_steps: int | None = None,
         episode_seconds: float = 30.0,
@@ -163,8 +163,8 @@ class QuadrupedWalkEnv(gym.Env):
             raise ConfigError(type(self).__name__, "control_dt", control_dt, f"a multiple of physics_dt = {dt_phys} s")
         if not (abs(ticks - round(ticks)) < 1e-9 and round(ticks) >= 1):
             raise ConfigError(type(self).__name__, "policy_dt", policy_dt, f"a multiple of control_dt = {control_dt} s")
-        self.sim = Simulation(model, self.robot, self.world.heightfield, int(round(substeps)))
-        self.control_ticks = int(round(ticks))
+        self.sim = Simulation(model, self.robot, self.world.heightfield, round(substeps))
+        self.control_ticks = round(ticks)
         self.dt_policy = self.control_ticks * self.sim.dt_control
         if max_episode_steps is not None:
             if not (isinstance(max_episode_steps, int) and max_episode_steps >= 1):
@@ -173,10 +173,9 @@ class QuadrupedWalkEnv(gym.Env):
         else:
             if not episode_seconds > 0:
                 raise ConfigError(type(self).__name__, "episode_seconds", episode_seconds, "> 0 s")
-            self.max_episode_steps = int(round(episode_seconds / self.dt_policy))
+            self.max_episode_steps = round(episode_seconds / self.dt_policy)
         self.settle_steps = settle_steps
-        if isinstance(gait_params, dict):
-            gait_params = GaitParams.from_dict(gait_params)
+        gait_params = resolve_gait(gait_params)
         self.ranges = GaitRanges()
         self.controller = AdaptiveController(
             self.robot, params=gait_params, ranges=self.ranges, residual_scale=residual_scale
@@ -234,14 +233,31 @@ class QuadrupedWalkEnv(gym.Env):
     def _observation(self, r: SensorReading) -> np.ndarray:
         parts: list[np.ndarray]
         if self.observation_kind == "reference":
-            parts = [r.body_pos, r.body_quat, r.body_linvel, r.body_angvel, r.q, r.dq,
-                     r.foot_pos.ravel(), r.foot_vel.ravel(), r.foot_contact]
+            parts = [
+                r.body_pos,
+                r.body_quat,
+                r.body_linvel,
+                r.body_angvel,
+                r.q,
+                r.dq,
+                r.foot_pos.ravel(),
+                r.foot_vel.ravel(),
+                r.foot_contact,
+            ]
         else:
             rot = self.sim.body_rotation()
             ground = self.sim.terrain_height(r.body_pos[0], r.body_pos[1])
-            parts = [np.array([r.body_pos[2] - ground]), r.body_quat, rot.T @ r.body_linvel, r.body_angvel,
-                     r.q, r.dq, ((r.foot_pos - r.body_pos) @ rot).ravel(), (r.foot_vel @ rot).ravel(),
-                     r.foot_contact]
+            parts = [
+                np.array([r.body_pos[2] - ground]),
+                r.body_quat,
+                rot.T @ r.body_linvel,
+                r.body_angvel,
+                r.q,
+                r.dq,
+                ((r.foot_pos - r.body_pos) @ rot).ravel(),
+                (r.foot_vel @ rot).ravel(),
+                r.foot_contact,
+            ]
         if self.adaptive:
             params = self.controller.params.as_array()
             parts.append(2.0 * (params - self._lo) / (self._hi - self._lo) - 1.0)
@@ -272,7 +288,9 @@ class QuadrupedWalkEnv(gym.Env):
         options = options or {}
         randomize = bool(options.get("randomize", self.randomize_default))
         if self.terrain_seeds is not None:
-            tseed = int(options.get("terrain_seed", self.terrain_seeds[int(self.np_random.integers(len(self.terrain_seeds)))]))
+            tseed = int(
+                options.get("terrain_seed", self.terrain_seeds[int(self.np_random.integers(len(self.terrain_seeds)))])
+            )
             if tseed != self.current_terrain_seed:
                 hf = generate_terrain(TerrainSpec(seed=tseed, level=self.terrain_level))
                 set_terrain(self.sim.model, hf)

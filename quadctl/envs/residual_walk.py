@@ -20,7 +20,7 @@ class ResidualWalkEnv(QuadrupedWalkEnv):
     argument              default                      meaning
     ===================== ============================ ==================================================
     ``model_path``        ``models/world_train.xml``   world XML including ``models/robot.xml``
-    ``gait_params``       robot defaults               nominal :class:`GaitParams` (or a dict)
+    ``gait_params``       robot defaults               nominal gait: GaitParams, dict or YAML path
     ``residual_scale``    0.01                         foot residual per unit action [m]
     ``max_episode_steps`` None                         episode length in policy steps (overrides seconds)
     ``episode_seconds``   30.0                         episode length in simulated seconds

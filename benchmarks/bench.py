@@ -1,0 +1,195 @@
+"""Performance figures of quadctl, printed and written as JSON.
+
+Every figure is the median of ``--repeats`` runs, and the speeds are also given as ratios against
+a reference measured in the same process (the closed-form IK, raw ``mj_step`` replaying the same
+controls on the same world), because the machines are shared and noisy.
+
+    python benchmarks/bench.py [--repeats 5] [--json benchmarks/results/bench.json]
+
+Figures:
+    ik_us_per_tick            QP IK (persistent OSQP), all four legs, warm start, along the baseline
+                              gait's foot trajectory at the controller rate (50 Hz)
+    ik_daqp_us_per_tick       the same through qpsolvers/daqp, for comparison
+    analytic_ik_us_per_tick   closed-form IK on the same targets (reference)
+    ik_max_err_m              largest foot error of the QP IK on those reachable targets
+    raw_mj_sim_s_per_wall_s   raw mj_step on the rough training world, replaying the baseline's controls
+    baseline_sim_s_per_wall_s baseline controller + physics on the same world
+    env_sim_s_per_wall_s      AdaptiveGaitEnv, random actions, rough world, one process
+    env_vs_raw_ratio          env_sim_s_per_wall_s / raw_mj_sim_s_per_wall_s
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from quadctl import paths
+from quadctl.analytic_ik import analytic_ik
+from quadctl.controller import BaselineController
+from quadctl.envs import AdaptiveGaitEnv
+from quadctl.gait import GaitParams, TrotGait
+from quadctl.ik import IKConfig, WholeLegIK
+from quadctl.kinematics import forward_kinematics
+from quadctl.robot import load_robot
+from quadctl.sim import Simulation
+from quadctl.worlds import load_world
+
+CONTROL_DT = 0.02
+
+
+def gait_targets(robot, ticks: int) -> np.ndarray:
+    gait = TrotGait(robot)
+    params = GaitParams()
+    out = np.empty((ticks, 4, 3))
+    for i in range(ticks):
+        gait.advance(CONTROL_DT, params)
+        out[i] = gait.foot_targets(params).p_feet
+    return out
+
+
+def time_ik(robot, targets: np.ndarray, solver: str) -> tuple[float, float]:
+    ik = WholeLegIK(robot, IKConfig(solver=solver))
+    times, worst = [], 0.0
+    for target in targets:
+        t = time.perf_counter()
+        res = ik.solve(target)
+        times.append(time.perf_counter() - t)
+        worst = max(worst, float(np.abs(forward_kinematics(robot, res.q) - target).max()))
+    return statistics.median(times[20:]) * 1e6, worst
+
+
+def time_analytic(robot, targets: np.ndarray) -> float:
+    times = []
+    for target in targets:
+        t = time.perf_counter()
+        analytic_ik(robot, target)
+        times.append(time.perf_counter() - t)
+    return statistics.median(times) * 1e6
+
+
+def baseline_and_raw(robot, seconds: float) -> tuple[float, float]:
+    """(baseline controller + physics, raw mj_step replaying its controls) in sim-s per wall-s."""
+    world = load_world(paths.WORLD_TRAIN_PATH)
+    sim = Simulation(
+        world.model,
+        robot,
+        world.heightfield,
+        substeps_per_control=round(CONTROL_DT / world.model.opt.timestep),
+    )
+    c = BaselineController(robot)
+    q0 = c.standing_targets().q_target
+    sim.reset(q0)
+    c.reset(q0)
+    ticks = round(seconds / CONTROL_DT)
+    ctrls = np.empty((ticks, 12))
+    t = time.perf_counter()
+    for i in range(ticks):
+        out = c.step(sim.dt_control, sim.body_rpy())
+        sim.set_joint_targets(out.q_target)
+        sim.step()
+        sim.read()
+        ctrls[i] = out.q_target
+    baseline = seconds / (time.perf_counter() - t)
+    sim.reset(q0)
+    model, data = sim.model, sim.data
+    t = time.perf_counter()
+    for q in ctrls:
+        data.ctrl[:] = q
+        mujoco.mj_step(model, data, nstep=sim.substeps)
+    raw = seconds / (time.perf_counter() - t)
+    return baseline, raw
+
+
+def env_speed(steps: int, seed: int) -> float:
+    env = AdaptiveGaitEnv(model_path=paths.WORLD_TRAIN_PATH)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    actions = rng.uniform(-1, 1, size=(steps, 16)).astype(np.float32)
+    sim_time = 0.0
+    t = time.perf_counter()
+    for a in actions:
+        _, _, terminated, truncated, _ = env.step(a)
+        sim_time += env.dt_policy
+        if terminated or truncated:
+            env.reset()
+    wall = time.perf_counter() - t
+    env.close()
+    return sim_time / wall
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--ticks", type=int, default=2000, help="IK ticks per repeat")
+    p.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per speed repeat")
+    p.add_argument("--json", type=Path, default=Path("benchmarks/results/bench.json"))
+    args = p.parse_args()
+
+    robot = load_robot()
+    targets = gait_targets(robot, args.ticks)
+    runs: dict[str, list[float]] = {
+        k: []
+        for k in (
+            "ik_us_per_tick",
+            "ik_daqp_us_per_tick",
+            "analytic_ik_us_per_tick",
+            "ik_max_err_m",
+            "raw_mj_sim_s_per_wall_s",
+            "baseline_sim_s_per_wall_s",
+            "env_sim_s_per_wall_s",
+            "env_vs_raw_ratio",
+            "ik_vs_analytic_ratio",
+        )
+    }
+    for r in range(args.repeats):
+        ik_us, err = time_ik(robot, targets, "osqp")
+        daqp_us, _ = time_ik(robot, targets, "daqp")
+        an_us = time_analytic(robot, targets)
+        baseline, raw = baseline_and_raw(robot, args.seconds)
+        env = env_speed(round(args.seconds / CONTROL_DT), seed=r)
+        for k, v in (
+            ("ik_us_per_tick", ik_us),
+            ("ik_daqp_us_per_tick", daqp_us),
+            ("analytic_ik_us_per_tick", an_us),
+            ("ik_max_err_m", err),
+            ("raw_mj_sim_s_per_wall_s", raw),
+            ("baseline_sim_s_per_wall_s", baseline),
+            ("env_sim_s_per_wall_s", env),
+            ("env_vs_raw_ratio", env / raw),
+            ("ik_vs_analytic_ratio", ik_us / an_us),
+        ):
+            runs[k].append(v)
+        print(
+            f"repeat {r + 1}/{args.repeats}: " + ", ".join(f"{k}={v[-1]:.4g}" for k, v in runs.items()),
+            flush=True,
+        )
+    result = {k: (max(v) if k == "ik_max_err_m" else statistics.median(v)) for k, v in runs.items()}
+    result["repeats"] = args.repeats
+    result["runs"] = runs
+    result["machine"] = {
+        "platform": platform.platform(),
+        "processor": platform.processor(),
+        "mujoco": mujoco.__version__,
+    }
+    targets_met = {
+        "ik_us_per_tick <= 100": result["ik_us_per_tick"] <= 100,
+        "ik_max_err_m <= 1e-4": result["ik_max_err_m"] <= 1e-4,
+        "env_sim_s_per_wall_s >= 30": result["env_sim_s_per_wall_s"] >= 30,
+        "env_vs_raw_ratio >= 0.5": result["env_vs_raw_ratio"] >= 0.5,
+    }
+    result["targets_met"] = targets_met
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(result, indent=2))
+    print(json.dumps({k: v for k, v in result.items() if k != "runs"}, indent=2))
+    print(f"wrote {args.json}")
+
+
+if __name__ == "__main__":
+    main()

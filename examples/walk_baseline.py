@@ -1,0 +1,115 @@
+"""Run the baseline trot on flat ground and on rough terrain, in simulated time.
+
+    python examples/walk_baseline.py                       # 17 s, flat + rough, 1 trial each
+    python examples/walk_baseline.py --trials 10 --seconds 17 --level 4
+    python examples/walk_baseline.py --gait gaits/tuned.yaml --plot walk.png
+    MUJOCO_GL=osmesa python examples/walk_baseline.py --video walk.mp4
+
+Prints distance, mean forward speed, lateral drift, maximum tilt and falls per trial.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from quadctl import paths
+from quadctl.envs import AdaptiveGaitEnv
+from quadctl.evaluation import run_trial, zero_policy
+from quadctl.gait import PARAM_NAMES, load_gait
+from quadctl.terrain import DEFAULT_LEVEL
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--seconds", type=float, default=17.0, help="simulated seconds per trial")
+    p.add_argument("--trials", type=int, default=1)
+    p.add_argument("--level", type=int, default=DEFAULT_LEVEL, help="rough terrain level")
+    p.add_argument("--terrain-seed", type=int, default=20_000, help="first rough terrain seed")
+    p.add_argument("--world", type=Path, help="world XML for the rough runs instead of generated terrain")
+    p.add_argument("--gait", type=Path, help="gait YAML (default: the robot's default parameters)")
+    p.add_argument("--video", type=Path, help="MP4 of the first rough trial (needs MUJOCO_GL=osmesa or egl)")
+    p.add_argument("--plot", type=Path, help="PNG of x(t) and the gait parameters")
+    args = p.parse_args(argv)
+
+    gait = load_gait(args.gait) if args.gait else None
+    frames: list = []
+    params_log: dict[str, list] = {}
+    traces = {}
+    print(f"{'terrain':10s} {'trial':>5s} {'distance':>9s} {'speed':>8s} {'drift':>7s} {'max tilt':>8s} {'fell':>5s}")
+    for terrain in ("flat", "rough"):
+        kw = dict(
+            gait_params=gait,
+            episode_seconds=args.seconds + 1.0,
+            render_mode="rgb_array" if (args.video and terrain == "rough") else None,
+        )
+        if terrain == "flat":
+            env = AdaptiveGaitEnv(model_path=paths.WORLD_FLAT_PATH, **kw)
+        elif args.world is not None:
+            env = AdaptiveGaitEnv(model_path=args.world, **kw)
+        else:
+            seeds = list(range(args.terrain_seed, args.terrain_seed + args.trials))
+            env = AdaptiveGaitEnv(terrain_seeds=seeds, terrain_level=args.level, **kw)
+        for i in range(args.trials):
+            record = i == 0
+
+            def on_step(e, record=record, terrain=terrain):
+                if not record:
+                    return
+                log = params_log.setdefault(terrain, [])
+                log.append((e.sim.time, e.controller.params.as_array()))
+                if args.video and terrain == "rough" and e._steps % 2 == 0:
+                    frames.append(e.render())
+
+            tseed = None if (terrain == "flat" or args.world) else args.terrain_seed + i
+            r = run_trial(env, zero_policy(env), seconds=args.seconds, seed=i, terrain_seed=tseed, on_step=on_step)
+            traces.setdefault(terrain, []).append(r)
+            print(
+                f"{terrain:10s} {i:5d} {r.distance:8.3f}m {r.speed:6.3f}m/s {r.lateral_drift:6.3f}m "
+                f"{r.max_tilt_deg:7.1f}° {r.fell!s:>5s}"
+            )
+        env.close()
+    for terrain, rs in traces.items():
+        n = len(rs)
+        print(
+            f"{terrain}: mean distance {sum(r.distance for r in rs) / n:.3f} m, mean speed "
+            f"{sum(r.speed for r in rs) / n:.3f} m/s (simulated time), falls {sum(r.fell for r in rs)}/{n}"
+        )
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+        for k, (terrain, rs) in enumerate(traces.items()):
+            for j, r in enumerate(rs):
+                axes[0].plot(r.t, r.x, color=f"C{k}", alpha=0.6, label=terrain if j == 0 else None)
+        axes[0].set_xlabel("simulated time [s]")
+        axes[0].set_ylabel("distance along heading [m]")
+        axes[0].legend()
+        log = params_log.get("rough", [])
+        if log:
+            t0 = log[0][0]
+            for k, name in enumerate(PARAM_NAMES):
+                axes[1].plot([t - t0 for t, _ in log], [v[k] for _, v in log], label=name)
+            axes[1].set_xlabel("simulated time [s]")
+            axes[1].set_title("gait parameters (rough trial 0)")
+            axes[1].legend(fontsize=8)
+        for ax in axes:
+            ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(args.plot, dpi=100)
+        plt.close(fig)
+        print(f"wrote {args.plot}")
+    if args.video and frames:
+        import imageio.v2 as imageio
+
+        imageio.mimsave(args.video, frames, fps=25)
+        print(f"wrote {args.video} ({len(frames)} frames)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,186 @@
+"""Training runs: a complete run directory, resume, checkpoint integrity, the shipped policies."""
+
+from __future__ import annotations
+
+import json
+import pickle
+
+import numpy as np
+import pytest
+import yaml
+
+from quadctl import paths
+from quadctl.errors import CheckpointError, ConfigError, UnknownNameError
+from quadctl.training import (
+    LoadedPolicy,
+    TrainConfig,
+    latest_checkpoint,
+    load_config,
+    load_model,
+    load_vec_normalize,
+    train,
+    verify_checkpoint,
+)
+
+TINY = dict(
+    total_timesteps=2048,
+    n_envs=2,
+    n_steps=256,
+    batch_size=256,
+    n_epochs=2,
+    train_terrain_seeds=2,
+    episode_seconds=2.0,
+    checkpoint_every=1024,
+    eval_every=1024,
+    eval_terrain_seeds=(10_000,),
+    eval_seconds=1.0,
+    net_arch=(16, 16),
+)
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    run_dir = tmp_path_factory.mktemp("runs") / "tiny"
+    config = TrainConfig(**TINY)
+    summary = train(config, run_dir, progress_bar=False)
+    return run_dir, config, summary
+
+
+def test_tiny_training_run_writes_a_complete_run_directory(tiny_run):
+    run_dir, config, summary = tiny_run
+    for name in (
+        "final_model.zip",
+        "vec_normalize.pkl",
+        "config.yaml",
+        "command.txt",
+        "versions.json",
+        "timing.json",
+        "learning_curve.csv",
+        "learning_curve.png",
+    ):
+        assert (run_dir / name).is_file(), name
+    assert (run_dir / "tensorboard").is_dir()
+    assert TrainConfig.from_dict(yaml.safe_load((run_dir / "config.yaml").read_text())) == config
+    versions = json.loads((run_dir / "versions.json").read_text())
+    assert versions["mujoco"] and versions["stable-baselines3"] and versions["torch"]
+    timing = json.loads((run_dir / "timing.json").read_text())
+    assert timing["complete"] and timing["env_steps"] >= 2048 and timing["wall_clock_s"] > 0
+    assert summary["env_steps"] == timing["env_steps"]
+    rows = (run_dir / "learning_curve.csv").read_text().splitlines()
+    assert len(rows) >= 3 and rows[0].startswith("step,wall_s")
+    ckpt = latest_checkpoint(run_dir)
+    assert ckpt is not None and ckpt.name == "step_0000002048"
+    meta = verify_checkpoint(ckpt)
+    assert meta["step"] == 2048
+
+
+def test_resume_continues_the_step_count_and_keeps_normalisation(tiny_run, tmp_path):
+    import shutil
+
+    run_dir, config, _ = tiny_run
+    copy = tmp_path / "resumed"
+    shutil.copytree(run_dir, copy)
+    ckpt = latest_checkpoint(copy)
+    with open(ckpt / "vec_normalize.pkl", "rb") as fh:
+        before = pickle.load(fh).obs_rms
+    longer = config.with_overrides(total_timesteps=3072)
+    summary = train(longer, copy, resume=True, progress_bar=False)
+    assert summary["env_steps"] == 3072
+    model = load_model(copy / "final_model.zip")
+    assert model.num_timesteps == 3072
+    with open(copy / "vec_normalize.pkl", "rb") as fh:
+        after = pickle.load(fh).obs_rms
+    # The statistics continued from the checkpoint's: their sample count grew from it.
+    assert after.count > before.count
+    assert after.count == pytest.approx(before.count + 1024, abs=2)
+    assert np.all(np.isfinite(after.mean))
+    # The curve keeps the earlier rows and their wall-clock time adds up.
+    timing = json.loads((copy / "timing.json").read_text())
+    steps = [r["step"] for r in timing["curve"]]
+    assert steps == sorted(steps) and steps[-1] == 3072 and steps[0] <= 1024
+
+
+def test_missing_and_corrupt_checkpoints_name_the_file(tiny_run, tmp_path):
+    import shutil
+
+    run_dir, _, _ = tiny_run
+
+    def fresh(name):
+        ckpt = tmp_path / name
+        shutil.copytree(latest_checkpoint(run_dir), ckpt)
+        return ckpt
+
+    ckpt = fresh("corrupt")
+    with open(ckpt / "model.zip", "r+b") as fh:
+        fh.seek(100)
+        fh.write(b"garbage!")
+    with pytest.raises(CheckpointError, match=r"model\.zip: corrupt"):
+        verify_checkpoint(ckpt)
+    ckpt = fresh("missing_stats")
+    (ckpt / "vec_normalize.pkl").unlink()
+    with pytest.raises(CheckpointError, match=r"vec_normalize\.pkl: missing"):
+        verify_checkpoint(ckpt)
+    ckpt = fresh("missing_meta")
+    (ckpt / "meta.json").unlink()
+    with pytest.raises(CheckpointError, match=r"meta\.json: missing"):
+        verify_checkpoint(ckpt)
+    with pytest.raises(CheckpointError, match=r"nothing\.zip: model file is missing"):
+        load_model(tmp_path / "nothing.zip")
+    bad = tmp_path / "bad.zip"
+    bad.write_bytes(b"not a zip")
+    with pytest.raises(CheckpointError, match=r"bad\.zip: cannot be read"):
+        load_model(bad)
+    badpkl = tmp_path / "vn.pkl"
+    badpkl.write_bytes(b"\x80\x04garbage")
+    with pytest.raises(CheckpointError, match=r"vn\.pkl"):
+        load_vec_normalize(badpkl, None)
+    with pytest.raises(CheckpointError, match=r"vn\.pkl"):
+        LoadedPolicy(run_dir / "final_model.zip", badpkl)
+
+
+def test_resume_without_checkpoint_raises(tmp_path):
+    with pytest.raises(CheckpointError, match="no complete checkpoint"):
+        train(TrainConfig(**TINY), tmp_path / "empty", resume=True, progress_bar=False)
+
+
+def test_partial_checkpoints_are_ignored(tiny_run, tmp_path):
+    import shutil
+
+    run_dir, _, _ = tiny_run
+    copy = tmp_path / "run"
+    shutil.copytree(run_dir, copy)
+    (copy / "checkpoints" / "step_0000009999.partial").mkdir()
+    assert latest_checkpoint(copy).name == "step_0000002048"
+
+
+def test_config_validation_and_presets():
+    with pytest.raises(ConfigError, match="eval_terrain_seeds"):
+        TrainConfig(eval_terrain_seeds=(5,))
+    with pytest.raises(ConfigError, match="batch_size"):
+        TrainConfig(n_steps=100, n_envs=3, batch_size=64)
+    with pytest.raises(ConfigError, match=r"learning_rte.*one of"):
+        TrainConfig.from_dict({"learning_rte": 1e-3})
+    with pytest.raises(UnknownNameError, match="adaptive, quick"):
+        load_config("nonexistent")
+    assert load_config("quick").total_timesteps <= 50_000
+    assert load_config("adaptive").env == "adaptive"
+
+
+SHIPPED = paths.REPO_ROOT / "policies" / "adaptive_gait"
+
+
+@pytest.mark.skipif(not (SHIPPED / "final_model.zip").is_file(), reason="no shipped policy in this checkout")
+def test_shipped_policy_beats_the_baseline_on_held_out_terrain():
+    from quadctl.envs import AdaptiveGaitEnv
+    from quadctl.evaluation import run_trial, zero_policy
+
+    config = TrainConfig.from_dict(yaml.safe_load((SHIPPED / "config.yaml").read_text()))
+    policy = LoadedPolicy(SHIPPED / "final_model.zip", SHIPPED / "vec_normalize.pkl")
+    seeds = [20_100, 20_101, 20_102]
+    env = AdaptiveGaitEnv(terrain_seeds=seeds, observation=config.observation, episode_seconds=18.0)
+    learned, base = [], []
+    for i, s in enumerate(seeds):
+        learned.append(run_trial(env, policy, seconds=17.0, seed=i, terrain_seed=s))
+        base.append(run_trial(env, zero_policy(env), seconds=17.0, seed=i, terrain_seed=s))
+    assert not any(t.fell for t in learned)
+    assert np.mean([t.distance for t in learned]) >= 2.0 * np.mean([t.distance for t in base])
