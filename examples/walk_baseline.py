@@ -16,7 +16,7 @@ from pathlib import Path
 
 from quadctl import paths
 from quadctl.envs import AdaptiveGaitEnv
-from quadctl.evaluation import run_trial, zero_policy
+from quadctl.evaluation import run_trial, write_video, zero_policy
 from quadctl.gait import PARAM_NAMES, load_gait
 from quadctl.terrain import DEFAULT_LEVEL
 
@@ -90,13 +90,12 @@ def main(argv: list[str] | None = None) -> int:
         axes[0].set_ylabel("distance along heading [m]")
         axes[0].legend()
         log = params_log.get("rough", [])
-        if log:
-            t0 = log[0][0]
-            for k, name in enumerate(PARAM_NAMES):
-                axes[1].plot([t - t0 for t, _ in log], [v[k] for _, v in log], label=name)
-            axes[1].set_xlabel("simulated time [s]")
-            axes[1].set_title("gait parameters (rough trial 0)")
-            axes[1].legend(fontsize=8)
+        t0 = log[0][0] if log else 0.0
+        for k, name in enumerate(PARAM_NAMES):
+            axes[1].plot([t - t0 for t, _ in log], [v[k] for _, v in log], label=name)
+        axes[1].set_xlabel("simulated time [s]")
+        axes[1].set_title("gait parameters (rough trial 0)")
+        axes[1].legend(fontsize=8)
         for ax in axes:
             ax.grid(alpha=0.3)
         fig.tight_layout()
@@ -104,9 +103,7 @@ def main(argv: list[str] | None = None) -> int:
         plt.close(fig)
         print(f"wrote {args.plot}")
     if args.video and frames:
-        import imageio.v2 as imageio
-
-        imageio.mimsave(args.video, frames, fps=25)
+        write_video(frames, args.video)
         print(f"wrote {args.video} ({len(frames)} frames)")
     return 0
 

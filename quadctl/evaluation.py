@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -172,3 +173,34 @@ class RowSummary:
             froude=v * abs(v) / (GRAVITY * hip_height),
             max_tilt_deg=float(max(t.max_tilt_deg for t in trials)),
         )
+
+
+def plot_traces(traces: dict[str, list[TrialResult]], path: str | Path, title: str | None = None) -> None:
+    """PNG of distance along the start heading against simulated time, one colour per key."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for i, (key, trials) in enumerate(traces.items()):
+        for j, t in enumerate(trials):
+            ax.plot(t.t, t.x, color=f"C{i}", alpha=0.4, lw=1, label=key if j == 0 else None)
+    ax.set_xlabel("simulated time [s]")
+    ax.set_ylabel("distance along start heading [m]")
+    if title:
+        ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def write_video(frames: list[np.ndarray], path: str | Path, fps: int = 25) -> None:
+    """MP4 (or GIF, by suffix) of rendered frames."""
+    import imageio.v2 as imageio
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    imageio.mimsave(path, frames, fps=fps)

@@ -62,7 +62,8 @@ class TrainConfig:
         train_terrain_seeds: number of training terrains (seeds 0 .. n-1).
         terrain_level: terrain difficulty.
         reward, observation: environment reward set and observation layout.
-        episode_seconds: training episode length [s]; randomize: perturb starts.
+        episode_seconds: training episode length [s]; policy_dt: policy period [s];
+        randomize: perturb starts.
         gait: nominal gait parameters (a :class:`GaitParams` mapping or a gait YAML path, e.g. from
             ``examples/tune_gait.py``), or None for the robot's defaults.
         learning_rate ... log_std_init: PPO hyper-parameters (``net_arch`` for both networks).
@@ -81,6 +82,7 @@ class TrainConfig:
     reward: str = "reference"
     observation: str = "reference"
     episode_seconds: float = 30.0
+    policy_dt: float = 0.02
     randomize: bool = True
     gait: dict[str, float] | str | None = None
     learning_rate: float = 3e-4
@@ -194,6 +196,8 @@ def env_kwargs(config: TrainConfig, terrain_seeds: Sequence[int], episode_second
         reward=config.reward,
         observation=config.observation,
         episode_seconds=episode_seconds if episode_seconds is not None else config.episode_seconds,
+        policy_dt=config.policy_dt,
+        control_dt=min(config.policy_dt, 0.02),
         randomize=config.randomize,
         gait_params=config.gait,
     )
@@ -498,15 +502,13 @@ def _make_callback(config: TrainConfig, run_dir: Path, state: RunState, t_start:
         def _on_rollout_end(self) -> None:
             n = self.model.num_timesteps
             infos = list(self.model.ep_info_buffer)
-            dt = config.episode_seconds
             row = CurveRow(
                 step=int(n),
                 wall_s=state.wall_s_before + time.time() - t_start,
                 episodes=len(infos),
                 ep_reward_mean=float(np.mean([e["r"] for e in infos])) if infos else float("nan"),
-                ep_length_s_mean=float(np.mean([e["l"] for e in infos])) * 0.02 if infos else float("nan"),
+                ep_length_s_mean=float(np.mean([e["l"] for e in infos])) * config.policy_dt if infos else float("nan"),
             )
-            del dt
             if n >= self.next_eval:
                 row.eval_distance_mean, row.eval_speed_mean, row.eval_falls = self._evaluate()
                 self.logger.record("eval/distance_mean", row.eval_distance_mean)
@@ -542,8 +544,6 @@ def train(
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
-
-    from quadctl.robot import load_robot
 
     torch.set_num_threads(1)
     run_dir = Path(run_dir)
@@ -587,7 +587,6 @@ def train(
             verbose=verbose,
         )
     hip_height = (resolve_gait(config.gait) or GaitParams()).body_height
-    del load_robot
     t_start = time.time()
     remaining = config.total_timesteps - model.num_timesteps
     if remaining > 0:

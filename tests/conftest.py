@@ -18,3 +18,20 @@ from quadctl.robot import Robot, load_robot
 @pytest.fixture(scope="session")
 def robot() -> Robot:
     return load_robot()
+
+
+class FailingBackend:
+    """A QP backend that always reports no solution (to test that none is ever applied)."""
+
+    def __init__(self, status: str = "max_iter_reached") -> None:
+        self.status = status
+
+    def solve(self, problem):
+        import numpy as np
+
+        from quadctl.ik import QPSolution
+
+        return QPSolution(np.full(12, np.nan), False, self.status)
+
+    def reset(self) -> None:
+        pass

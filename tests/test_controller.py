@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import FailingBackend
 
 from quadctl.controller import AdaptiveController, BaselineController
 from quadctl.errors import ActionError, ConfigError
 from quadctl.gait import GaitParams, GaitRanges
-from quadctl.ik import QPSolution
 
 
 def test_parameter_deltas_accumulate_and_clamp_to_ranges(robot):
@@ -86,18 +86,10 @@ def test_heading_hold_lengthens_the_outer_side(robot):
     assert out.p_feet_target[0, 0] - c.gait.p_neutral[0, 0] > out.p_feet_target[3, 0] - c.gait.p_neutral[3, 0]
 
 
-class _FailingBackend:
-    def solve(self, problem):
-        return QPSolution(np.full(12, np.nan), False, "max_iter_reached")
-
-    def reset(self):
-        pass
-
-
 def test_ik_failure_holds_last_good_targets(robot):
     c = BaselineController(robot)
     good = c.step(0.02).q_target
-    c.ik.backend = _FailingBackend()
+    c.ik.backend = FailingBackend()
     c.ik.reset()  # force a real solve from the nominal pose
     out = c.step(0.02)
     assert out.ik_failed

@@ -7,6 +7,7 @@ import os
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import FailingBackend
 from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
@@ -14,7 +15,6 @@ from quadctl import paths
 from quadctl.envs import PARAM_DELTA_SCALES, AdaptiveGaitEnv, ResidualWalkEnv
 from quadctl.errors import ConfigError, UnknownNameError
 from quadctl.gait import PARAM_NAMES, GaitParams, GaitRanges
-from quadctl.ik import QPSolution
 from quadctl.sim import quat_to_rpy
 
 
@@ -188,19 +188,11 @@ def test_tipping_over_terminates():
     assert terminated and not truncated
 
 
-class _FailingBackend:
-    def solve(self, problem):
-        return QPSolution(np.full(12, np.nan), False, "max_iter_reached")
-
-    def reset(self):
-        pass
-
-
 def test_ik_failures_hold_targets_and_are_counted():
     env = AdaptiveGaitEnv(terrain_seeds=[1])
     env.reset(seed=0)
     targets = env.sim.data.ctrl.copy()
-    env.controller.ik.backend = _FailingBackend()
+    env.controller.ik.backend = FailingBackend()
     env.controller.ik.reset()
     _, _, _, _, info = env.step(np.zeros(16))
     assert info["ik_failures"] == 1

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import FailingBackend
 
 from quadctl.analytic_ik import analytic_ik
 from quadctl.errors import ConfigError, IKInputError, UnknownNameError
-from quadctl.ik import IKConfig, OSQPBackend, QPSolution, WholeLegIK, build_qp
+from quadctl.ik import IKConfig, OSQPBackend, WholeLegIK, build_qp
 from quadctl.kinematics import LegKinematics, forward_kinematics
 
 # Joint box of the walking workspace: feet below the hips, knee bent backwards.
@@ -168,17 +169,9 @@ def test_bad_start_configuration_raises(robot):
         ik.solve(target, q_current=np.full(12, np.nan))
 
 
-class _FailingBackend:
-    def solve(self, problem):
-        return QPSolution(np.full(12, np.nan), False, "primal_infeasible")
-
-    def reset(self):
-        pass
-
-
 def test_a_failed_qp_is_never_applied(robot):
     ik = WholeLegIK(robot)
-    ik.backend = _FailingBackend()
+    ik.backend = FailingBackend("primal_infeasible")
     q0 = robot.q_nominal()
     target = forward_kinematics(robot, q0) + 0.01
     res = ik.solve(target, q_current=q0)

@@ -24,7 +24,7 @@ from quadctl import paths
 from quadctl.envs import AdaptiveGaitEnv, ResidualWalkEnv
 from quadctl.envs.base import QuadrupedWalkEnv
 from quadctl.errors import CheckpointError
-from quadctl.evaluation import RowSummary, TrialResult, run_trial, zero_policy
+from quadctl.evaluation import RowSummary, TrialResult, plot_traces, run_trial, write_video, zero_policy
 from quadctl.gait import load_gait
 from quadctl.terrain import DEFAULT_LEVEL
 from quadctl.training import ENV_CLASSES, LoadedPolicy, TrainConfig
@@ -215,28 +215,10 @@ def main(argv: list[str] | None = None) -> int:
     args.json.write_text(json.dumps(out, indent=2))
     print(f"\nwrote {args.json}")
     if args.plot:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(8, 4.5))
-        for i, (key, trials) in enumerate(traces.items()):
-            for j, t in enumerate(trials):
-                ax.plot(t.t, t.x, color=f"C{i}", alpha=0.35, lw=1, label=key if j == 0 else None)
-        ax.set_xlabel("simulated time [s]")
-        ax.set_ylabel("distance along start heading [m]")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        args.plot.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(args.plot, dpi=100)
-        plt.close(fig)
+        plot_traces(traces, args.plot, f"{args.trials} trials x {args.seconds:g} s")
         print(f"wrote {args.plot}")
     if args.video and frames:
-        import imageio.v2 as imageio
-
-        imageio.mimsave(args.video, frames, fps=25)
+        write_video(frames, args.video)
         print(f"wrote {args.video} ({len(frames)} frames)")
     return 0
 
