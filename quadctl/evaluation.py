@@ -42,6 +42,8 @@ class TrialResult:
         terrain_seed: terrain of the trial (None for a world file).
         t, x: (n,) simulated time [s] and distance along the heading [m], for plots.
         ik_failures: IK ticks that held the last targets.
+        max_joint_speed: largest |joint velocity| seen at the policy steps [rad/s] (the MuJoCo
+            servos are torque-limited, not speed-limited: compare with the robot's velocity limit).
     """
 
     distance: float
@@ -52,6 +54,7 @@ class TrialResult:
     duration: float
     terrain_seed: int | None
     ik_failures: int
+    max_joint_speed: float = 0.0
     t: list[float] = field(default_factory=list, repr=False)
     x: list[float] = field(default_factory=list, repr=False)
 
@@ -101,6 +104,7 @@ def run_trial(
     t0 = sim.time
     ts, xs = [0.0], [0.0]
     max_tilt = 0.0
+    max_dq = 0.0
     fell = False
     steps = round(seconds / env.dt_policy)
     for _ in range(steps):
@@ -108,6 +112,7 @@ def run_trial(
         r = sim.read()
         rpy = quat_to_rpy(r.body_quat)
         max_tilt = max(max_tilt, float(np.degrees(np.abs(rpy[:2]).max())))
+        max_dq = max(max_dq, float(np.abs(r.dq).max()))
         d = r.body_pos[:2] - p0
         ts.append(sim.time - t0)
         xs.append(float(d @ heading))
@@ -131,6 +136,7 @@ def run_trial(
         duration=duration,
         terrain_seed=env.current_terrain_seed,
         ik_failures=int(info.get("ik_failures", 0)),
+        max_joint_speed=max_dq,
         t=ts,
         x=xs,
     )
@@ -152,6 +158,7 @@ class RowSummary:
     drift_ratio: float
     froude: float
     max_tilt_deg: float
+    max_joint_speed: float
 
     @classmethod
     def from_trials(cls, controller: str, terrain: str, trials: list[TrialResult], hip_height: float) -> RowSummary:
@@ -172,6 +179,7 @@ class RowSummary:
             drift_ratio=float(drift.sum() / max(abs(dist).sum(), 1e-9)),
             froude=v * abs(v) / (GRAVITY * hip_height),
             max_tilt_deg=float(max(t.max_tilt_deg for t in trials)),
+            max_joint_speed=float(max(t.max_joint_speed for t in trials)),
         )
 
 

@@ -193,14 +193,14 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print(
         "| Controller | Terrain | Trials | Distance mean +- std | min | Falls | Drift | Drift/dist | Froude "
-        "| Max tilt |"
+        "| Max tilt | Max joint speed |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(
             f"| {r.controller} | {r.terrain} | {r.trials} | {r.distance_mean:.3f} +- {r.distance_std:.3f} m | "
             f"{r.distance_min:.3f} m | {r.falls} | {r.lateral_drift_mean:.3f} m | {100 * r.drift_ratio:.1f}% | "
-            f"{r.froude:.3f} | {r.max_tilt_deg:.1f} deg |"
+            f"{r.froude:.3f} | {r.max_tilt_deg:.1f} deg | {r.max_joint_speed:.1f} rad/s |"
         )
 
     out = {
