@@ -1,15 +1,19 @@
 <!-- quadctl 12-DOF quadruped for MuJoCo. Same robot as urdf/quadruped.urdf (checked on load by quadctl.robot).
-     Position actuators model a high-speed digital servo (3 N m, 12 rad/s): kp 20 N m/rad, kv 0.3 N m s/rad,
-     3.0 N m torque limit, 0.005 kg m^2 reflected rotor inertia (armature).
+     Servo model (a high-speed digital servo: 3 N m stall torque, 12 rad/s no-load speed, as in the URDF):
+       a position actuator, kp 20 N m/rad and kv 0.05 N m s/rad, its torque clamped to +-3 N m (the stall
+       torque), plus joint damping 0.25 N m s/rad = stall torque / no-load speed, the motor's back-EMF.
+       Driving torque therefore falls linearly from 3 N m at rest to 0 at 12 rad/s, the DC-motor
+       torque-speed line, so no joint can be driven faster than the servo's no-load speed.
+       Armature 0.005 kg m^2 is the geared rotor's reflected inertia.
      Robot geoms have contype 1, conaffinity 0 and terrain geoms contype 0, conaffinity 1, so the only
      contacts are robot-terrain. Include this file from a world file; the world sets <option>. -->
 <mujoco model="quadctl_quadruped">
   <compiler angle="radian" autolimits="true"/>
   <default>
     <default class="quadruped">
-      <joint damping="0.02" armature="0.005" frictionloss="0.01"/>
+      <joint damping="0.25" armature="0.005" frictionloss="0.01"/>
       <geom contype="0" conaffinity="0" group="2" rgba="0.25 0.3 0.4 1"/>
-      <position kp="20" kv="0.3" forcerange="-3 3" inheritrange="1"/>
+      <position kp="20" kv="0.05" forcerange="-3 3" inheritrange="1"/>
       <default class="foot">
         <geom type="sphere" size="0.015" contype="1" conaffinity="0" condim="3" friction="0.9 0.02 0.001" group="3" rgba="0.1 0.1 0.1 1" priority="1"/>
       </default>

@@ -90,3 +90,34 @@ def test_missing_file_raises_file_not_found(tmp_path):
 def test_unknown_leg_lists_valid_names(robot):
     with pytest.raises(UnknownNameError, match="FL, FR, RL, RR"):
         robot.leg_index("XX")
+
+
+def test_servo_model_is_the_urdf_servo(robot):
+    """MJCF servo: torque clamp = URDF effort, back-EMF damping = effort / URDF velocity limit."""
+    mj_model = mujoco.MjModel.from_xml_path(str(paths.ROBOT_MJCF_PATH))
+    for k, name in enumerate(JOINT_NAMES):
+        jid = mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        dof = mj_model.jnt_dofadr[jid]
+        np.testing.assert_allclose(mj_model.dof_damping[dof], robot.effort_limit[k] / robot.velocity_limit[k])
+
+
+def test_servo_cannot_drive_a_joint_past_its_no_load_speed(robot):
+    """Full torque on a free-spinning leg: the joint speed saturates at the URDF velocity limit."""
+    world = f'<mujoco><include file="{paths.ROBOT_MJCF_PATH}"/><option gravity="0 0 0"/></mujoco>'
+    model = mujoco.MjModel.from_xml_string(world)
+    data = mujoco.MjData(model)
+    jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "FL_knee")
+    aid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, "FL_knee")
+    model.jnt_range[jid] = [-100.0, 100.0]  # let it spin
+    model.jnt_limited[jid] = 0
+    model.actuator_ctrlrange[aid] = [-1e3, 1e3]
+    data.qpos[2] = 1.0
+    data.ctrl[aid] = 1e3  # saturates the servo at its stall torque
+    root = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "root")
+    speeds = []
+    for _ in range(4000):
+        data.qvel[model.jnt_dofadr[root] : model.jnt_dofadr[root] + 6] = 0.0  # hold the trunk
+        mujoco.mj_step(model, data)
+        speeds.append(data.qvel[model.jnt_dofadr[jid]])
+    assert max(speeds) <= robot.velocity_limit[2] * 1.001
+    assert speeds[-1] >= 0.95 * robot.velocity_limit[2]
