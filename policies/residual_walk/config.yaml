@@ -1,0 +1,33 @@
+env: residual
+total_timesteps: 2600000
+seed: 0
+n_envs: 8
+vec_env: dummy
+train_terrain_seeds: 200
+terrain_level: 4
+reward: reference
+observation: reference
+episode_seconds: 30.0
+policy_dt: 0.02
+randomize: true
+gait: null
+learning_rate: 0.0003
+n_steps: 256
+batch_size: 512
+n_epochs: 5
+gamma: 0.99
+gae_lambda: 0.95
+clip_range: 0.2
+ent_coef: 0.0
+net_arch:
+- 128
+- 128
+log_std_init: -0.5
+checkpoint_every: 100000
+eval_every: 100000
+eval_terrain_seeds:
+- 10000
+- 10001
+- 10002
+- 10003
+eval_seconds: 17.0
