@@ -30,11 +30,11 @@ from quadctl.robot import LEG_NAMES, Robot
 TROT_OFFSETS = np.array([0.0, 0.5, 0.5, 0.0])
 PARAM_NAMES: tuple[str, ...] = ("step_height", "step_length", "cycle_time", "body_height")
 _BINOM5 = np.array([1.0, 5.0, 10.0, 10.0, 5.0, 1.0])
-# Swing control points, per unit half-stroke (x) and per 1.6 step heights (z).
 _POW = np.arange(6)
 _POW_REV = 5 - _POW
-_X_SWING = np.array([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0])
-_Z_SWING = np.array([0.0, 0.0, 1.0, 1.0, 0.0, 0.0])
+#: Swing Bezier control points: x per half stroke, z per step height (apex exactly 1 at s = 0.5).
+SWING_X_CONTROL = np.array([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0])
+SWING_Z_CONTROL = np.array([0.0, 0.0, 1.6, 1.6, 0.0, 0.0])
 
 
 def bezier5(control: np.ndarray, s: float) -> float:
@@ -183,9 +183,8 @@ def foot_offset(leg_phase: float, params: GaitParams, stride_delta: float = 0.0)
         s = leg_phase / duty
         return np.array([half - length * s, 0.0, 0.0]), False, s
     s = (leg_phase - duty) / (1.0 - duty)
-    x = bezier5(np.array([-half, -half, -half, half, half, half]), s)
-    c = 1.6 * params.step_height
-    z = bezier5(np.array([0.0, 0.0, c, c, 0.0, 0.0]), s)
+    x = bezier5(half * SWING_X_CONTROL, s)
+    z = bezier5(params.step_height * SWING_Z_CONTROL, s)
     return np.array([x, 0.0, z]), True, s
 
 
@@ -232,8 +231,8 @@ class TrotGait:
         # Quintic Bernstein basis at each leg's progress: (4, 6).
         s = progress[:, None]
         basis = _BINOM5 * s**_POW * (1.0 - s) ** _POW_REV
-        x_swing = half * (basis @ _X_SWING)
-        z_swing = 1.6 * params.step_height * (basis @ _Z_SWING)
+        x_swing = half * (basis @ SWING_X_CONTROL)
+        z_swing = params.step_height * (basis @ SWING_Z_CONTROL)
         p = self.p_neutral.copy()
         p[:, 0] += np.where(swing, x_swing, half - length * progress)
         p[:, 2] = np.where(swing, z_swing, 0.0) - params.body_height

@@ -401,9 +401,3 @@ class WholeLegIK:
         self._q_warm = q.copy()
         self._kin_at_warm = True
         return IKResult(q, bool(reached.all()), reached, err_leg, iterations, status)
-
-
-def check_solver_available(name: str) -> None:
-    """Raise :class:`SolverError` when a named backend cannot be used here."""
-    if name != "osqp" and name not in available_solvers():
-        raise SolverError(f"QP solver {name!r} is not installed; available: osqp, {available_solvers()}")

@@ -20,6 +20,7 @@ from typing import NamedTuple
 import numpy as np
 
 from quadctl.errors import ConfigError, UnknownNameError
+from quadctl.gait import GaitParams
 
 
 @dataclass(frozen=True)
@@ -58,7 +59,7 @@ class TerrainSpec:
 
     seed: int = 0
     level: int = DEFAULT_LEVEL
-    hip_height: float = 0.17
+    hip_height: float = GaitParams.body_height
     x_min: float = -1.0
     x_max: float = 13.0
     half_width: float = 1.5

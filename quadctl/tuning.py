@@ -36,7 +36,7 @@ import casadi as ca
 import numpy as np
 
 from quadctl.errors import ConfigError, InfeasibleGaitError, UnknownNameError
-from quadctl.gait import PARAM_NAMES, GaitParams, GaitRanges
+from quadctl.gait import PARAM_NAMES, SWING_X_CONTROL, SWING_Z_CONTROL, GaitParams, GaitRanges
 from quadctl.kinematics import LegKinematics
 from quadctl.robot import JOINT_SUFFIXES, LEG_NAMES, Robot
 from quadctl.terrain import LEVELS, TerrainSpec
@@ -175,10 +175,6 @@ def _bernstein5_deriv(s: float) -> np.ndarray:
     return d
 
 
-_X_CTRL = np.array([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0])  # per half stroke
-_Z_CTRL = np.array([0.0, 0.0, 1.6, 1.6, 0.0, 0.0])  # per step height
-
-
 def sample_phases(config: TuningConfig) -> tuple[np.ndarray, np.ndarray]:
     """(phase within segment s (N,), swing flag (N,)) of the sample points."""
     s_stance = np.linspace(0.0, 1.0, config.n_stance)
@@ -189,8 +185,8 @@ def sample_phases(config: TuningConfig) -> tuple[np.ndarray, np.ndarray]:
 def foot_point(s: float, swing: bool, h: Any, L: Any, T: Any, b: Any, duty: float, neutral: np.ndarray) -> tuple:
     """Foot position (3,) and velocity (3,) at segment phase ``s``; works on floats and CasADi."""
     if swing:
-        bx, dbx = _bernstein5(s) @ _X_CTRL, _bernstein5_deriv(s) @ _X_CTRL
-        bz, dbz = _bernstein5(s) @ _Z_CTRL, _bernstein5_deriv(s) @ _Z_CTRL
+        bx, dbx = _bernstein5(s) @ SWING_X_CONTROL, _bernstein5_deriv(s) @ SWING_X_CONTROL
+        bz, dbz = _bernstein5(s) @ SWING_Z_CONTROL, _bernstein5_deriv(s) @ SWING_Z_CONTROL
         rate = 1.0 / ((1.0 - duty) * T)
         x, z = 0.5 * L * bx, h * bz
         vx, vz = 0.5 * L * dbx * rate, h * dbz * rate
