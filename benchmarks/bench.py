@@ -9,13 +9,19 @@ controls on the same world), because the machines are shared and noisy.
 Figures:
     ik_us_per_tick            QP IK (persistent OSQP), all four legs, warm start, along the baseline
                               gait's foot trajectory at the controller rate (50 Hz)
+    ik_extrapolate_us_per_tick  the same with IKConfig(extrapolate=True), for comparison
+    ik_qps_per_tick           mean Gauss-Newton QPs per tick of the default IK
     ik_daqp_us_per_tick       the same through qpsolvers/daqp, for comparison
     analytic_ik_us_per_tick   closed-form IK on the same targets (reference)
     ik_max_err_m              largest foot error of the QP IK on those reachable targets
+    ik_extrapolate_max_err_m  the same with IKConfig(extrapolate=True)
     raw_mj_sim_s_per_wall_s   raw mj_step on the rough training world, replaying the baseline's controls
     baseline_sim_s_per_wall_s baseline controller + physics on the same world
     env_sim_s_per_wall_s      AdaptiveGaitEnv, random actions, rough world, one process
     env_vs_raw_ratio          env_sim_s_per_wall_s / raw_mj_sim_s_per_wall_s
+    env_us_per_step           wall time of one AdaptiveGaitEnv step (20 ms simulated)
+    env_ik_us_per_step        of which spent in the QP IK
+    raw_us_per_policy_step    raw mj_step for the same 20 ms of simulated time
 """
 
 from __future__ import annotations
@@ -54,15 +60,19 @@ def gait_targets(robot, ticks: int) -> np.ndarray:
     return out
 
 
-def time_ik(robot, targets: np.ndarray, solver: str) -> tuple[float, float]:
-    ik = WholeLegIK(robot, IKConfig(solver=solver))
-    times, worst = [], 0.0
+def time_ik(robot, targets: np.ndarray, config: IKConfig) -> tuple[float, float, float]:
+    """(median us per tick, worst foot error [m], mean QPs per tick), the first 20 ticks excluded."""
+    ik = WholeLegIK(robot, config)
+    times, qps, solutions = [], [], []
     for target in targets:
         t = time.perf_counter()
         res = ik.solve(target)
         times.append(time.perf_counter() - t)
-        worst = max(worst, float(np.abs(forward_kinematics(robot, res.q) - target).max()))
-    return statistics.median(times[20:]) * 1e6, worst
+        qps.append(res.iterations)
+        solutions.append(res.q)
+    # Checked after the timed loop, so that the check's own allocations do not disturb the timing.
+    worst = max(float(np.abs(forward_kinematics(robot, q) - t).max()) for q, t in zip(solutions, targets, strict=True))
+    return statistics.median(times[20:]) * 1e6, worst, float(np.mean(qps[20:]))
 
 
 def time_analytic(robot, targets: np.ndarray) -> float:
@@ -107,9 +117,21 @@ def baseline_and_raw(robot, seconds: float) -> tuple[float, float]:
     return baseline, raw
 
 
-def env_speed(steps: int, seed: int) -> float:
+def env_speed(steps: int, seed: int) -> tuple[float, float, float]:
+    """(sim-s per wall-s, wall us per policy step, of which us in the IK) of AdaptiveGaitEnv."""
     env = AdaptiveGaitEnv(model_path=paths.WORLD_TRAIN_PATH)
     env.reset(seed=seed)
+    ik = env.controller.ik
+    solve = ik.solve
+    ik_time = [0.0]
+
+    def timed_solve(*args, **kwargs):
+        t0 = time.perf_counter()
+        out = solve(*args, **kwargs)
+        ik_time[0] += time.perf_counter() - t0
+        return out
+
+    ik.solve = timed_solve
     rng = np.random.default_rng(seed)
     actions = rng.uniform(-1, 1, size=(steps, 16)).astype(np.float32)
     sim_time = 0.0
@@ -121,7 +143,7 @@ def env_speed(steps: int, seed: int) -> float:
             env.reset()
     wall = time.perf_counter() - t
     env.close()
-    return sim_time / wall
+    return sim_time / wall, wall / steps * 1e6, ik_time[0] / steps * 1e6
 
 
 def main() -> None:
@@ -138,31 +160,44 @@ def main() -> None:
         k: []
         for k in (
             "ik_us_per_tick",
+            "ik_extrapolate_us_per_tick",
+            "ik_qps_per_tick",
             "ik_daqp_us_per_tick",
             "analytic_ik_us_per_tick",
             "ik_max_err_m",
+            "ik_extrapolate_max_err_m",
             "raw_mj_sim_s_per_wall_s",
             "baseline_sim_s_per_wall_s",
             "env_sim_s_per_wall_s",
             "env_vs_raw_ratio",
+            "env_us_per_step",
+            "env_ik_us_per_step",
+            "raw_us_per_policy_step",
             "ik_vs_analytic_ratio",
         )
     }
     for r in range(args.repeats):
-        ik_us, err = time_ik(robot, targets, "osqp")
-        daqp_us, _ = time_ik(robot, targets, "daqp")
+        ik_us, err, qps = time_ik(robot, targets, IKConfig())
+        ex_us, ex_err, _ = time_ik(robot, targets, IKConfig(extrapolate=True))
+        daqp_us, _, _ = time_ik(robot, targets, IKConfig(solver="daqp"))
         an_us = time_analytic(robot, targets)
         baseline, raw = baseline_and_raw(robot, args.seconds)
-        env = env_speed(round(args.seconds / CONTROL_DT), seed=r)
+        env, env_us, env_ik_us = env_speed(round(args.seconds / CONTROL_DT), seed=r)
         for k, v in (
             ("ik_us_per_tick", ik_us),
+            ("ik_extrapolate_us_per_tick", ex_us),
+            ("ik_qps_per_tick", qps),
             ("ik_daqp_us_per_tick", daqp_us),
             ("analytic_ik_us_per_tick", an_us),
             ("ik_max_err_m", err),
+            ("ik_extrapolate_max_err_m", ex_err),
             ("raw_mj_sim_s_per_wall_s", raw),
             ("baseline_sim_s_per_wall_s", baseline),
             ("env_sim_s_per_wall_s", env),
             ("env_vs_raw_ratio", env / raw),
+            ("env_us_per_step", env_us),
+            ("env_ik_us_per_step", env_ik_us),
+            ("raw_us_per_policy_step", CONTROL_DT / raw * 1e6),
             ("ik_vs_analytic_ratio", ik_us / an_us),
         ):
             runs[k].append(v)
@@ -170,7 +205,7 @@ def main() -> None:
             f"repeat {r + 1}/{args.repeats}: " + ", ".join(f"{k}={v[-1]:.4g}" for k, v in runs.items()),
             flush=True,
         )
-    result = {k: (max(v) if k == "ik_max_err_m" else statistics.median(v)) for k, v in runs.items()}
+    result = {k: (max(v) if k.endswith("max_err_m") else statistics.median(v)) for k, v in runs.items()}
     result["repeats"] = args.repeats
     result["runs"] = runs
     result["machine"] = {

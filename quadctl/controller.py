@@ -133,24 +133,25 @@ class BaselineController:
             body_rpy: optional (3,) measured body roll, pitch and yaw [rad], for attitude
                 levelling and heading hold; without it the gait runs open loop.
         """
-        if not (np.isfinite(dt) and dt > 0):
+        if not (math.isfinite(dt) and dt > 0):
             raise ConfigError("BaselineController.step", "dt", dt, "> 0 s")
         rpy = None
         stride_delta = None
         if body_rpy is not None:
-            rpy = np.asarray(body_rpy, dtype=float)
-            if rpy.shape != (3,) or not np.isfinite(rpy).all():
-                raise ActionError(f"body_rpy must be 3 finite angles [rad]; got {rpy!r}")
+            arr = np.asarray(body_rpy, dtype=float)
+            rpy = arr.tolist() if arr.shape == (3,) else None
+            if rpy is None or not all(math.isfinite(v) for v in rpy):
+                raise ActionError(f"body_rpy must be 3 finite angles [rad]; got {arr!r}")
             if self._heading is None:
-                self._heading = float(rpy[2])
-            yaw_error = (rpy[2] - self._heading + np.pi) % (2 * np.pi) - np.pi
-            delta = np.clip(self.heading_gain * yaw_error, -self.max_stride_delta, self.max_stride_delta)
-            stride_delta = self._side * delta
+                self._heading = rpy[2]
+            yaw_error = (rpy[2] - self._heading + math.pi) % (2 * math.pi) - math.pi
+            limit = self.max_stride_delta
+            stride_delta = self._side * min(max(self.heading_gain * yaw_error, -limit), limit)
         self.gait.advance(dt, self.params)
         state = self.gait.foot_targets(self.params, stride_delta)
         p = state.p_feet + self._residuals()
         if rpy is not None and self.attitude_gain > 0.0:
-            rot = _rotation_rp(*(self.attitude_gain * rpy[:2]))
+            rot = _rotation_rp(self.attitude_gain * rpy[0], self.attitude_gain * rpy[1])
             p = p @ rot  # row-wise R^T p: level-frame targets seen from the tilted body
         return self._solve(p, state.swing, state.leg_phase)
 
@@ -207,13 +208,13 @@ class AdaptiveController(BaselineController):
             d = np.asarray(param_deltas, dtype=float)
             if d.shape != (4,) or not np.isfinite(d).all():
                 raise ActionError(f"param_deltas must be 4 finite numbers; got shape {d.shape}")
-            values = np.clip(self.params.as_array() + d, self._lo, self._hi)
+            values = np.minimum(np.maximum(self.params.as_array() + d, self._lo), self._hi)
             self.params = GaitParams.from_array(values, self.params.duty_factor)
         if residuals is not None:
             r = np.asarray(residuals, dtype=float)
             if r.shape != (4, 3) or not np.isfinite(r).all():
                 raise ActionError(f"residuals must be (4, 3) finite numbers; got shape {r.shape}")
-            self.residuals = np.clip(r, -self.residual_scale, self.residual_scale)
+            self.residuals = np.minimum(np.maximum(r, -self.residual_scale), self.residual_scale)
 
     def _residuals(self) -> np.ndarray:
         return self.residuals

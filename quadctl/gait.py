@@ -35,6 +35,15 @@ _POW_REV = 5 - _POW
 #: Swing Bezier control points: x per half stroke, z per step height (apex exactly 1 at s = 0.5).
 SWING_X_CONTROL = np.array([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0])
 SWING_Z_CONTROL = np.array([0.0, 0.0, 1.6, 1.6, 0.0, 0.0])
+# Bernstein -> monomial: b_i(s) = sum_j _BERNSTEIN_TO_POWER[j, i] s^j, so the two swing curves are
+# (s^0 .. s^5) @ _SWING_POWER, one power and one product for all four legs.
+_BERNSTEIN_TO_POWER = np.array(
+    [
+        [math.comb(5, i) * math.comb(5 - i, j - i) * (-1.0) ** (j - i) if j >= i else 0.0 for i in range(6)]
+        for j in range(6)
+    ]
+)
+_SWING_POWER = _BERNSTEIN_TO_POWER @ np.stack([SWING_X_CONTROL, SWING_Z_CONTROL], axis=1)
 
 
 def bezier5(control: np.ndarray, s: float) -> float:
@@ -221,21 +230,19 @@ class TrotGait:
             stride_delta: optional (4,) per-leg change of stroke length [m] (steering).
         """
         leg_phase = (self.phase + self.offsets) % 1.0
-        length = np.full(4, params.step_length)
-        if stride_delta is not None:
-            length = np.maximum(length + stride_delta, 0.0)
+        if stride_delta is None:
+            length = params.step_length
+        else:
+            length = np.maximum(params.step_length + stride_delta, 0.0)
         half = 0.5 * length
         duty = params.duty_factor
         swing = leg_phase >= duty
-        progress = np.where(swing, (leg_phase - duty) / (1.0 - duty), leg_phase / duty)
-        # Quintic Bernstein basis at each leg's progress: (4, 6).
-        s = progress[:, None]
-        basis = _BINOM5 * s**_POW * (1.0 - s) ** _POW_REV
-        x_swing = half * (basis @ SWING_X_CONTROL)
-        z_swing = params.step_height * (basis @ SWING_Z_CONTROL)
+        progress = np.where(swing, (leg_phase - duty) * (1.0 / (1.0 - duty)), leg_phase * (1.0 / duty))
+        # Both quintic swing curves (x per half stroke, z per step height) at every leg's progress.
+        xz = (progress[:, None] ** _POW) @ _SWING_POWER
         p = self.p_neutral.copy()
-        p[:, 0] += np.where(swing, x_swing, half - length * progress)
-        p[:, 2] = np.where(swing, z_swing, 0.0) - params.body_height
+        p[:, 0] += np.where(swing, half * xz[:, 0], half - length * progress)
+        p[:, 2] = np.where(swing, params.step_height * xz[:, 1], 0.0) - params.body_height
         return GaitState(p, swing, leg_phase, progress)
 
 

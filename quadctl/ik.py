@@ -31,11 +31,14 @@ from quadctl.kinematics import LegKinematics
 from quadctl.robot import Robot
 
 NV = 12
-# Upper triangles of the four 3x3 diagonal blocks, in CSC (column-major) storage order.
-_DIAG = np.arange(NV)
+# Upper triangles of the four 3x3 diagonal blocks, in CSC (column-major) storage order: the
+# row and column in the (12, 12) matrix, and the flat index into the (4, 3, 3) block array.
 _P_COLS = np.array([c for c in range(NV) for _ in range(3 * (c // 3), c + 1)])
 _P_ROWS = np.array([r for c in range(NV) for r in range(3 * (c // 3), c + 1)])
 _P_INDPTR = np.concatenate([[0], np.cumsum([c % 3 + 1 for c in range(NV)])])
+_P_FLAT = 9 * (_P_COLS // 3) + 3 * (_P_ROWS % 3) + _P_COLS % 3
+# (12, 4): sums the squares of each leg's three error components.
+_LEG_SUM = np.kron(np.eye(4), np.ones((3, 1)))
 
 
 @dataclass(frozen=True)
@@ -51,9 +54,11 @@ class IKConfig:
         min_step: iterations stop when every joint moved less than this [rad].
         min_improvement: iterations stop when no leg's error fell by more than this [m].
         solver: ``"osqp"`` (persistent problem) or any qpsolvers backend name (``"daqp"``, ...).
-        extrapolate: start from ``2 q[t-1] - q[t-2]`` (first-order extrapolation of the last two
-            solutions) instead of ``q[t-1]``; along a smooth trajectory this removes most of the
-            first Gauss-Newton step, so most ticks need a single QP.
+        extrapolate: also try ``2 q[t-1] - q[t-2]`` (first-order extrapolation of the last two
+            solutions) as the start, kept when it is closer than ``q[t-1]``. Off by default: along
+            the 50 Hz trot it spared the second QP on only 20 % of ticks, and its extra
+            forward-kinematics pass made the median tick slower (``benchmarks/bench.py`` measures
+            both), and the plain warm start converges further below ``tolerance``.
         osqp_eps: absolute and relative tolerance of OSQP.
     """
 
@@ -66,7 +71,7 @@ class IKConfig:
     min_improvement: float = 1e-9
     solver: str = "osqp"
     osqp_eps: float = 1e-6
-    extrapolate: bool = True
+    extrapolate: bool = False
 
     def __post_init__(self) -> None:
         positive = {
@@ -93,15 +98,23 @@ class QPProblem(NamedTuple):
     """One IK iteration's QP: minimise 1/2 x^T P x + g^T x subject to lb <= x <= ub.
 
     Attributes:
-        P: (12, 12) symmetric positive definite Hessian, block diagonal (one 3x3 block per leg).
+        blocks: (4, 3, 3) the diagonal blocks of the Hessian ``P`` (one per leg), each symmetric
+            positive definite; ``P`` is zero elsewhere.
         g: (12,) linear cost.
         lb, ub: (12,) bounds on the joint step [rad].
     """
 
-    P: np.ndarray
+    blocks: np.ndarray
     g: np.ndarray
     lb: np.ndarray
     ub: np.ndarray
+
+    def dense_P(self) -> np.ndarray:
+        """The (12, 12) Hessian."""
+        P = np.zeros((NV, NV))
+        for k in range(4):
+            P[3 * k : 3 * k + 3, 3 * k : 3 * k + 3] = self.blocks[k]
+        return P
 
 
 class QPSolution(NamedTuple):
@@ -134,31 +147,40 @@ class IKResult(NamedTuple):
 
 
 def build_qp(
-    jacobian: np.ndarray,
+    jac_blocks: np.ndarray,
     errors: np.ndarray,
     q: np.ndarray,
     q_min: np.ndarray,
     q_max: np.ndarray,
     config: IKConfig,
+    e2_leg: np.ndarray | None = None,
 ) -> QPProblem:
     """Build one Gauss-Newton QP.
 
     Args:
-        jacobian: (12, 12) stacked foot-position Jacobian, block diagonal [m/rad].
+        jac_blocks: (4, 3, 3) foot-position Jacobian of each leg with respect to its own joints
+            (the diagonal blocks of the stacked Jacobian; the rest is zero) [m/rad].
         errors: (12,) stacked target minus current foot positions [m].
         q: (12,) current joint angles [rad], within the limits.
         q_min, q_max: (12,) joint limits [rad].
         config: damping and step limit.
+        e2_leg: (4,) squared foot error per leg, when the caller already has it [m^2].
     """
-    # Per-leg damping: an unreachable leg is damped hard without slowing the other legs.
-    e2_leg = (errors * errors).reshape(4, 3).sum(axis=1)
-    jac_t = jacobian.T
-    P = jac_t @ jacobian
-    P[_DIAG, _DIAG] += np.repeat(config.damping + config.error_damping * e2_leg, 3)
-    g = -(jac_t @ errors)
-    lb = np.maximum(q_min - q, -config.step_limit)
-    ub = np.minimum(q_max - q, config.step_limit)
-    return QPProblem(P, g, lb, ub)
+    e = errors.reshape(4, 3, 1)
+    if e2_leg is None:
+        e2_leg = (errors * errors).reshape(4, 3).sum(axis=1)
+    jt = jac_blocks.transpose(0, 2, 1)
+    blocks = jt @ jac_blocks
+    # Per-leg damping on each block's diagonal (flat indices 0, 4, 8): an unreachable leg is
+    # damped hard without slowing the other legs.
+    blocks.reshape(4, 9)[:, ::4] += (config.damping + config.error_damping * e2_leg)[:, None]
+    g = (jt @ e).reshape(NV)
+    np.negative(g, out=g)
+    lb = np.subtract(q_min, q)
+    np.maximum(lb, -config.step_limit, out=lb)
+    ub = np.subtract(q_max, q)
+    np.minimum(ub, config.step_limit, out=ub)
+    return QPProblem(blocks, g, lb, ub)
 
 
 class QPBackend(Protocol):
@@ -197,14 +219,15 @@ class OSQPBackend:
         self._ext: object | None = None
 
     @staticmethod
-    def upper_csc_values(P: np.ndarray) -> np.ndarray:
-        """(24,) upper-triangular values of the block-diagonal P in CSC storage order."""
-        return P[_P_ROWS, _P_COLS]
+    def upper_csc_values(blocks: np.ndarray) -> np.ndarray:
+        """(24,) upper-triangular values of the block-diagonal P, given its (4, 3, 3) blocks, in
+        CSC storage order."""
+        return blocks.take(_P_FLAT)
 
     def _setup(self, problem: QPProblem) -> None:
         # Explicit pattern: every upper-triangular entry of the four 3x3 blocks is stored, even
         # when it is zero now, so later value updates always match the setup's sparsity.
-        P = sp.csc_matrix((self.upper_csc_values(problem.P), _P_ROWS, _P_INDPTR), shape=(NV, NV))
+        P = sp.csc_matrix((self.upper_csc_values(problem.blocks), _P_ROWS, _P_INDPTR), shape=(NV, NV))
         solver = self._osqp.OSQP()
         solver.setup(P, problem.g, sp.identity(NV, format="csc"), problem.lb, problem.ub, **self._settings)
         self._wrapper = solver
@@ -213,28 +236,30 @@ class OSQPBackend:
         self._ext = ext if ext is not None and all(hasattr(ext, a) for a in needed) else None
 
     def solve(self, problem: QPProblem) -> QPSolution:
+        ext = self._ext
         if self._wrapper is None:
             self._setup(problem)
             ext = self._ext
             if ext is not None:
                 ext.solve()
         else:
-            Px = self.upper_csc_values(problem.P)
-            ext = self._ext
+            Px = problem.blocks.take(_P_FLAT)
             if ext is not None:
-                flags = (
-                    ext.update_data_vec(q=problem.g, l=problem.lb, u=problem.ub),
-                    ext.update_data_mat(P_x=Px, P_i=None, A_x=None, A_i=None),
-                )
-                if any(flags):
-                    raise SolverError(f"OSQP rejected the problem update (error codes {flags})")
+                # Positional arguments (q, l, u) and (P_x, P_i, A_x, A_i): keywords cost pybind11 ~1 us.
+                flag_vec = ext.update_data_vec(problem.g, problem.lb, problem.ub)
+                flag_mat = ext.update_data_mat(Px, None, None, None)
+                if flag_vec or flag_mat:
+                    raise SolverError(f"OSQP rejected the problem update (error codes {(flag_vec, flag_mat)})")
                 ext.solve()
             else:
                 self._wrapper.update(Px=Px, q=problem.g, l=problem.lb, u=problem.ub)
         if ext is not None:
-            status_val = int(ext.info.status_val)
-            status = str(ext.info.status)
-            x = np.array(ext.solution.x, dtype=float)
+            info = ext.info
+            status_val = info.status_val
+            x = ext.solution.x  # a fresh (12,) float64 array on every access
+            if status_val == self._solved and x.shape == (NV,) and np.isfinite(x.sum()):
+                return QPSolution(x, True, "solved")
+            status = str(info.status)
         else:
             res = self._wrapper.solve(raise_error=False)
             status_val, status = int(res.info.status_val), str(res.info.status)
@@ -259,7 +284,7 @@ class QpsolversBackend:
         self.name = name
 
     def solve(self, problem: QPProblem) -> QPSolution:
-        qp = self._qpsolvers.Problem(problem.P, problem.g, lb=problem.lb, ub=problem.ub)
+        qp = self._qpsolvers.Problem(problem.dense_P(), problem.g, lb=problem.lb, ub=problem.ub)
         sol = self._qpsolvers.solve_problem(qp, solver=self.name)
         found = bool(sol.found) and sol.x is not None and bool(np.all(np.isfinite(sol.x)))
         x = np.asarray(sol.x, dtype=float) if sol.x is not None else np.full(NV, np.nan)
@@ -292,14 +317,15 @@ def _check_array(name: str, value: object, shape: tuple[int, ...]) -> np.ndarray
         raise IKInputError(name, f"cannot be read as a float array ({exc})") from exc
     if arr.shape != shape:
         raise IKInputError(name, f"has shape {arr.shape}; expected {shape}")
-    if not np.all(np.isfinite(arr)):
+    # One reduction on the hot path; a non-finite sum (NaN, inf, or an overflow) gets the full check.
+    if not np.isfinite(arr.sum()) and not np.isfinite(arr).all():
         bad = np.argwhere(~np.isfinite(arr)).tolist()
         raise IKInputError(name, f"holds NaN or infinite values at indices {bad}")
     return arr
 
 
-def _leg_errors(errors: np.ndarray) -> np.ndarray:
-    return np.sqrt((errors * errors).reshape(4, 3).sum(axis=1))
+def _squared_leg_errors(errors: np.ndarray) -> np.ndarray:
+    return (errors * errors) @ _LEG_SUM
 
 
 class WholeLegIK:
@@ -372,16 +398,17 @@ class WholeLegIK:
         cfg = self.config
         q, errors = self._start(target_flat, q_current)
         kin = self.kinematics
-        err_leg = _leg_errors(errors)
+        e2 = _squared_leg_errors(errors)
+        tol2 = cfg.tolerance * cfg.tolerance
         status = "max_iterations"
         iterations = 0
         while True:
-            if err_leg.max() <= cfg.tolerance:
+            if max(e2.tolist()) <= tol2:
                 status = "converged"
                 break
             if iterations >= cfg.max_iterations:
                 break
-            problem = build_qp(kin.stacked_jacobian(), errors, q, self._q_min, self._q_max, cfg)
+            problem = build_qp(kin.leg_jacobian_blocks(), errors, q, self._q_min, self._q_max, cfg, e2)
             sol = self.backend.solve(problem)
             iterations += 1
             if not sol.found:
@@ -392,10 +419,14 @@ class WholeLegIK:
             self._clip(q)
             kin.update(q)
             errors = target_flat - kin.foot_positions().ravel()
-            err_prev, err_leg = err_leg, _leg_errors(errors)
-            if np.abs(sol.x).max() < cfg.min_step or (err_prev - err_leg).max() < cfg.min_improvement:
-                status = "converged" if err_leg.max() <= cfg.tolerance else "stationary"
+            e2_prev, e2 = e2, _squared_leg_errors(errors)
+            if max(e2.tolist()) <= tol2:
+                status = "converged"
                 break
+            if np.abs(sol.x).max() < cfg.min_step or (np.sqrt(e2_prev) - np.sqrt(e2)).max() < cfg.min_improvement:
+                status = "stationary"
+                break
+        err_leg = np.sqrt(e2)
         reached = err_leg <= cfg.tolerance
         self._q_warm_prev = self._q_warm if status == "converged" else None
         self._q_warm = q.copy()

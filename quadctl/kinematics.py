@@ -27,9 +27,12 @@ class LegKinematics:
         self.model = robot.pin_model
         self.data = self.model.createData()
         self._foot_ids = [int(i) for i in robot.pin_foot_frame_ids]
-        self._oMf = self.data.oMf
+        # Live views: Pinocchio updates these (3,) translations in place on every
+        # updateFramePlacements, so reading the feet costs four copies, not four SE3 objects.
+        self._foot_translations = [self.data.oMf[fid].translation for fid in self._foot_ids]
         self._p_feet = np.empty((4, 3))
         self._jac = np.zeros((12, 12))
+        self._blocks = np.empty((4, 3, 3))
 
     def update(self, q: np.ndarray) -> None:
         """Compute placements and joint Jacobians at ``q`` (12,) [rad]."""
@@ -42,9 +45,8 @@ class LegKinematics:
         The returned array is an internal buffer, overwritten by the next call: copy it to keep it.
         """
         p = self._p_feet
-        oMf = self._oMf
-        for k, fid in enumerate(self._foot_ids):
-            p[k] = oMf[fid].translation
+        t = self._foot_translations
+        p[0], p[1], p[2], p[3] = t[0], t[1], t[2], t[3]
         return p
 
     def frame_jacobian(self, leg_index: int) -> np.ndarray:
@@ -62,13 +64,20 @@ class LegKinematics:
             jac[3 * k : 3 * k + 3] = pin.getFrameJacobian(self.model, self.data, fid, _LWA)[:3]
         return jac
 
-    def leg_jacobians(self) -> np.ndarray:
-        """(4, 3, 3) Jacobians of each foot position with respect to its own leg's joints [m/rad]."""
-        out = np.empty((4, 3, 3))
+    def leg_jacobian_blocks(self) -> np.ndarray:
+        """(4, 3, 3) Jacobians of each foot position with respect to its own leg's joints [m/rad].
+
+        The diagonal blocks of :meth:`stacked_jacobian`. The returned array is an internal buffer,
+        overwritten by the next call: copy it to keep it (or call :meth:`leg_jacobians`).
+        """
+        out = self._blocks
         for k, fid in enumerate(self._foot_ids):
-            jac = pin.getFrameJacobian(self.model, self.data, fid, _LWA)
-            out[k] = jac[:3, 3 * k : 3 * k + 3]
+            out[k] = pin.getFrameJacobian(self.model, self.data, fid, _LWA)[:3, 3 * k : 3 * k + 3]
         return out
+
+    def leg_jacobians(self) -> np.ndarray:
+        """A copy of :meth:`leg_jacobian_blocks`."""
+        return self.leg_jacobian_blocks().copy()
 
 
 def forward_kinematics(robot: Robot, q: np.ndarray) -> np.ndarray:

@@ -24,6 +24,7 @@ _DIVERGENCE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQVEL,
     mujoco.mjtWarning.mjWARN_BADQPOS,
 )
+_DIVERGENCE_INDEX = np.array([int(w) for w in _DIVERGENCE_WARNINGS])
 
 
 class SensorReading(NamedTuple):
@@ -54,7 +55,7 @@ class SensorReading(NamedTuple):
 
 def quat_to_rpy(quat: np.ndarray) -> np.ndarray:
     """(3,) roll, pitch, yaw [rad] (ZYX convention) of a [w, x, y, z] quaternion."""
-    w, x, y, z = (float(v) for v in quat)
+    w, x, y, z = quat.tolist() if isinstance(quat, np.ndarray) else (float(v) for v in quat)
     roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     pitch = math.asin(min(1.0, max(-1.0, 2 * (w * y - z * x))))
     yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
@@ -108,6 +109,10 @@ class Simulation:
         self._foot_sites = [self._id(mujoco.mjtObj.mjOBJ_SITE, f) for f in FOOT_FRAMES]
         self.diverged_reason: str | None = None
         self._stale = True
+        # State at the last mj_forward of read(): while qpos and qvel still equal it, the next
+        # step may reuse that forward pass's position and velocity stages (see step()).
+        self._qpos_at_forward: np.ndarray | None = None
+        self._qvel_at_forward: np.ndarray | None = None
 
     def _id(self, objtype: mujoco.mjtObj, name: str) -> int:
         idx = mujoco.mj_name2id(self.model, objtype, name)
@@ -162,6 +167,7 @@ class Simulation:
         d.ctrl[self._act] = q_joints
         mujoco.mj_forward(self.model, d)
         self._stale = False
+        self._qpos_at_forward = None
         self.diverged_reason = None
 
     def set_joint_targets(self, q_target: np.ndarray) -> None:
@@ -177,13 +183,23 @@ class Simulation:
         """
         if self.diverged_reason is not None:
             raise SimulationDivergedError(f"already diverged ({self.diverged_reason}); reset first", self.time)
-        mujoco.mj_step(self.model, self.data, nstep=self.substeps if nstep is None else nstep)
+        n = self.substeps if nstep is None else nstep
+        d = self.data
+        if n >= 1 and self._qpos_at_forward is not None:
+            if np.array_equal(d.qpos, self._qpos_at_forward) and np.array_equal(d.qvel, self._qvel_at_forward):
+                # read() ran mj_forward at this very state, and the new controls only enter at the
+                # actuation stage: mj_step2 finishes the first step from there (bitwise the same
+                # as mj_step, without recomputing collisions and the velocity stage).
+                mujoco.mj_step2(self.model, d)
+                n -= 1
+            self._qpos_at_forward = None
+        if n > 0:
+            mujoco.mj_step(self.model, d, nstep=n)
         self._stale = True
-        warning = self.data.warning
-        for w in _DIVERGENCE_WARNINGS:
-            if warning[w].number > 0:
-                self.diverged_reason = f"MuJoCo {w.name} (first at index {warning[w].lastinfo})"
-                break
+        if self.data.warning.number[_DIVERGENCE_INDEX].any():
+            warning = self.data.warning
+            w = next(w for w in _DIVERGENCE_WARNINGS if warning[w].number > 0)
+            self.diverged_reason = f"MuJoCo {w.name} (first at index {warning[w].lastinfo})"
         else:
             if not (np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all()):
                 self.diverged_reason = "non-finite qpos or qvel"
@@ -200,10 +216,12 @@ class Simulation:
         if self._stale:
             mujoco.mj_forward(self.model, self.data)
             self._stale = False
+            self._qpos_at_forward = self.data.qpos.copy()
+            self._qvel_at_forward = self.data.qvel.copy()
         s = self.data.sensordata
         a = self._sensor
         quat = s[a["body_quat"][0] : a["body_quat"][0] + 4].copy()
-        quat /= np.linalg.norm(quat)
+        quat /= math.sqrt(quat @ quat)
         return SensorReading(
             time=self.time,
             body_pos=s[a["body_pos"][0] : a["body_pos"][0] + 3].copy(),

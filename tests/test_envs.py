@@ -92,6 +92,7 @@ def test_reward_equals_the_sum_of_its_terms(adaptive):
             "reward/contact",
             "reward/stability",
             "reward/alive",
+            "reward/fall",
         }
         assert reward == pytest.approx(sum(terms.values()), rel=1e-12, abs=1e-12)
         if terminated or truncated:
@@ -110,6 +111,29 @@ def test_reference_reward_terms(adaptive):
     assert info["reward/stability"] == pytest.approx(-2.0 * float(rpy @ rpy))
     n = info["reward/contact"]
     assert any(n == pytest.approx(0.2 * k - 0.5 * (4 - k)) for k in range(5))
+    assert info["reward/fall"] == 0.0
+
+
+def test_robust_reward_caps_speed_and_penalises_the_fall():
+    env = AdaptiveGaitEnv(terrain_seeds=[3], reward="robust", reward_weights={"forward_cap": 0.05})
+    env.reset(seed=0)
+    forwards = []
+    for _ in range(100):
+        x_before = env.sim.read().body_pos[0]
+        _, reward, terminated, _, info = env.step(np.zeros(16, dtype=np.float32))
+        vx = (env.sim.read().body_pos[0] - x_before) / env.dt_policy
+        assert info["reward/forward"] == pytest.approx(2000.0 * min(vx, 0.05))
+        forwards.append(info["reward/forward"])
+        assert info["reward/fall"] == 0.0 and not terminated
+    assert max(forwards) == pytest.approx(2000.0 * 0.05)  # the baseline walks faster than 5 cm/s
+    # Tip the trunk past the tilt limit: the step that ends the episode carries the penalty.
+    sim = env.sim
+    sim.data.qpos[3:7] = (np.cos(0.6), np.sin(0.6), 0.0, 0.0)  # 69 deg of roll
+    sim.data.qvel[:] = 0.0
+    _, reward, terminated, truncated, info = env.step(np.zeros(16, dtype=np.float32))
+    assert terminated and not truncated
+    assert info["reward/fall"] == -50_000.0
+    assert reward == pytest.approx(sum(v for k, v in info.items() if k.startswith("reward/")))
 
 
 def test_same_seed_gives_identical_1000_step_trajectory():
@@ -257,3 +281,14 @@ def test_rgb_array_rendering_headless():
     assert frame.shape == (480, 640, 3) and frame.dtype == np.uint8
     assert frame.std() > 5  # not a blank image
     env.close()
+
+
+def test_reward_weights_are_validated():
+    from quadctl.envs.base import RewardWeights
+
+    with pytest.raises(ConfigError, match="forward_cap"):
+        RewardWeights(forward_cap=0.0)
+    with pytest.raises(ConfigError, match="fall"):
+        RewardWeights(fall=float("nan"))
+    with pytest.raises(ConfigError, match="forward_cap"):
+        AdaptiveGaitEnv(terrain_seeds=[3], reward="robust", reward_weights={"forward_cap": -1.0})

@@ -51,8 +51,9 @@ def test_round_trip_on_1000_random_targets_matches_analytic_ik(robot):
     assert worst_dq <= 2e-3
 
 
-def test_warm_started_gait_trajectory_converges_in_few_iterations(robot):
-    ik = WholeLegIK(robot)
+@pytest.mark.parametrize("extrapolate", [False, True])
+def test_warm_started_gait_trajectory_converges_in_few_iterations(robot, extrapolate):
+    ik = WholeLegIK(robot, IKConfig(extrapolate=extrapolate))
     base = forward_kinematics(robot, np.tile([0.0, 0.8, -1.6], 4))
     iterations = []
     for i in range(400):
@@ -69,6 +70,7 @@ def test_warm_started_gait_trajectory_converges_in_few_iterations(robot):
         )
         res = ik.solve(base + offset)
         assert res.converged
+        assert _within_limits(robot, res.q)
         assert np.abs(forward_kinematics(robot, res.q) - (base + offset)).max() <= 5e-5
         iterations.append(res.iterations)
     assert np.mean(iterations[10:]) <= 2.0
@@ -189,11 +191,18 @@ def test_build_qp_is_block_diagonal_convex_and_feasible(robot):
         q = robot.random_configuration(rng)
         kin.update(q)
         errors = rng.normal(scale=0.01, size=12)
-        pb = build_qp(kin.stacked_jacobian().copy(), errors, q, robot.q_min, robot.q_max, cfg)
-        np.testing.assert_allclose(pb.P, pb.P.T, atol=1e-15)
-        assert np.linalg.eigvalsh(pb.P).min() > 0
-        mask = np.kron(np.eye(4), np.ones((3, 3))) == 0
-        assert np.all(pb.P[mask] == 0)
+        pb = build_qp(kin.leg_jacobians(), errors, q, robot.q_min, robot.q_max, cfg)
+        P = pb.dense_P()
+        np.testing.assert_allclose(P, P.T, atol=1e-15)
+        assert np.linalg.eigvalsh(P).min() > 0
+        # The same QP written with the full (12, 12) stacked Jacobian.
+        J = kin.stacked_jacobian()
+        lam = np.repeat(cfg.damping + cfg.error_damping * (errors.reshape(4, 3) ** 2).sum(axis=1), 3)
+        np.testing.assert_allclose(P, J.T @ J + np.diag(lam), atol=1e-14)
+        np.testing.assert_allclose(pb.g, -J.T @ errors, atol=1e-14)
+        csc = OSQPBackend.upper_csc_values(pb.blocks)
+        upper_by_column = [P[r, c] for c in range(12) for r in range(3 * (c // 3), c + 1)]
+        np.testing.assert_array_equal(csc, upper_by_column)
         assert np.all(pb.lb <= 0) and np.all(pb.ub >= 0)
         assert np.all(pb.ub - pb.lb <= 2 * cfg.step_limit + 1e-15)
 
@@ -206,7 +215,7 @@ def test_osqp_fast_path_equals_public_api(robot):
         q = robot.random_configuration(rng)
         kin.update(q)
         pb = build_qp(
-            kin.stacked_jacobian().copy(),
+            kin.leg_jacobians(),
             rng.normal(scale=0.05, size=12),
             q,
             robot.q_min,

@@ -106,3 +106,28 @@ def test_baseline_does_not_fall_on_default_rough_terrain_in_10_trials():
         assert not trial.fell, f"fell on terrain {1000 + i}"
         speeds.append(trial.speed)
     assert min(speeds) > 0.05  # it walks; the speed itself is reported by examples/walk_baseline.py
+
+
+def _walk(robot, world, reuse_forward, nudge_at=None):
+    sim, c, q0 = _standing_sim(robot, world)
+    sim.reset(q0)
+    c.reset(q0)
+    rng = np.random.default_rng(3)
+    for i in range(150):
+        r = sim.read()
+        if nudge_at is not None and i == nudge_at:
+            sim.data.qvel[0] += 0.3  # a push written straight into the state after the read
+        if not reuse_forward:
+            sim._qpos_at_forward = None
+        sim.set_joint_targets(c.step(sim.dt_control, quat_to_rpy(r.body_quat)).q_target + rng.normal(0, 0.05, 12))
+        sim.step()
+    return sim.data.qpos.copy(), sim.data.qvel.copy()
+
+
+def test_reusing_the_read_forward_pass_is_bitwise_mj_step(robot):
+    world = load_world(paths.WORLD_TRAIN_PATH)
+    for a, b in zip(_walk(robot, world, True), _walk(robot, world, False), strict=True):
+        np.testing.assert_array_equal(a, b)
+    # A state written after the read is noticed: the step then recomputes everything.
+    for a, b in zip(_walk(robot, world, True, nudge_at=40), _walk(robot, world, False, nudge_at=40), strict=True):
+        np.testing.assert_array_equal(a, b)

@@ -160,7 +160,7 @@ def test_config_validation_and_presets():
         TrainConfig(n_steps=100, n_envs=3, batch_size=64)
     with pytest.raises(ConfigError, match=r"learning_rte.*one of"):
         TrainConfig.from_dict({"learning_rte": 1e-3})
-    with pytest.raises(UnknownNameError, match="adaptive, quick"):
+    with pytest.raises(UnknownNameError, match="adaptive, obs_study, quick"):
         load_config("nonexistent")
     assert load_config("quick").total_timesteps <= 50_000
     assert load_config("adaptive").env == "adaptive"
@@ -187,3 +187,61 @@ def test_shipped_policy_beats_the_baseline_on_held_out_terrain():
     # shipped policy does fall on some terrains; see the README's results.)
     assert not any(t.fell for t in base)
     assert np.mean([t.distance for t in learned]) >= 2.0 * np.mean([t.distance for t in base])
+
+
+def _script(name):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, paths.REPO_ROOT / "training" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_checkpoint_selection_rule():
+    choose = _script("select_checkpoint").choose
+    rows = [
+        {"step": 1, "falls": 0, "distance_mean": 20.0},
+        {"step": 2, "falls": 1, "distance_mean": 30.0},
+        {"step": 3, "falls": 0, "distance_mean": 25.0},
+        {"step": 4, "falls": 0, "distance_mean": 25.0},
+    ]
+    assert choose(rows)["step"] == 4  # fewest falls, then distance, then the later step
+
+
+def test_checkpoint_selection_evaluates_every_checkpoint_and_exports(tiny_run, tmp_path):
+    import shutil
+
+    run_dir, _, _ = tiny_run
+    copy = tmp_path / "run"
+    shutil.copytree(run_dir, copy)
+    out = tmp_path / "policy"
+    rc = _script("select_checkpoint").main([str(copy), "--trials", "2", "--seconds", "0.5", "--export", str(out)])
+    assert rc == 0
+    record = json.loads((copy / "selection.json").read_text())
+    assert [r["checkpoint"] for r in record["rows"]] == ["step_0000001024", "step_0000002048"]
+    assert record["validation_terrain_seeds"] == [10_000, 10_001]
+    chosen = copy / "checkpoints" / record["chosen"]["checkpoint"]
+    assert (out / "final_model.zip").read_bytes() == (chosen / "model.zip").read_bytes()
+    assert (out / "vec_normalize.pkl").read_bytes() == (chosen / "vec_normalize.pkl").read_bytes()
+    assert (out / "config.yaml").is_file() and json.loads((out / "selection.json").read_text()) == record
+    LoadedPolicy(out / "final_model.zip", out / "vec_normalize.pkl")  # loads as a whole policy
+
+
+def test_checkpoint_selection_refuses_training_seeds(tiny_run):
+    run_dir, _, _ = tiny_run
+    with pytest.raises(SystemExit):
+        _script("select_checkpoint").main([str(run_dir), "--seed-start", "0", "--trials", "2"])
+
+
+def test_obs_study_compares_training_and_unseen_terrain(tiny_run, tmp_path):
+    run_dir, config, _ = tiny_run
+    out = tmp_path / "study.json"
+    rc = _script("obs_study").main([str(run_dir), "--trials", "2", "--seconds", "0.5", "--json", str(out)])
+    assert rc == 0
+    (run,) = json.loads(out.read_text())["runs"]
+    assert run["observation"] == config.observation
+    assert [r["terrain"] for r in run["rows"]] == ["training terrain", "unseen terrain"]
+    assert all(r["trials"] == 2 for r in run["rows"])
+    ratio = run["rows"][1]["distance_mean"] / run["rows"][0]["distance_mean"]
+    assert run["unseen_over_training_distance"] == pytest.approx(ratio)

@@ -29,6 +29,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--seed", type=int, help="override the seed")
     p.add_argument("--n-envs", type=int, help="override n_envs")
     p.add_argument("--vec-env", choices=("dummy", "subproc"), help="override vec_env")
+    p.add_argument("--observation", choices=("reference", "local"), help="override the observation layout")
     p.add_argument("--resume", type=Path, metavar="RUN_DIR", help="continue a run from its last checkpoint")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p.parse_args(argv)
@@ -42,7 +43,12 @@ def main(argv: list[str] | None = None) -> int:
         config = config.with_overrides(total_timesteps=args.steps)
     else:
         config = load_config(args.config).with_overrides(
-            env=args.env, total_timesteps=args.steps, seed=args.seed, n_envs=args.n_envs, vec_env=args.vec_env
+            env=args.env,
+            total_timesteps=args.steps,
+            seed=args.seed,
+            n_envs=args.n_envs,
+            vec_env=args.vec_env,
+            observation=args.observation,
         )
         name = args.name or f"{Path(args.config).stem}-{config.env}-{time.strftime('%Y%m%d-%H%M%S')}"
         run_dir = args.runs_dir / name

@@ -37,6 +37,7 @@ Observation layouts (``observation=``):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -76,6 +77,9 @@ class RewardWeights:
         contact_mismatch: per leg whose contact does not (negative).
         stability: per deg^2 of roll^2 + pitch^2 + yaw^2 (negative), as the reference computes it.
         alive: per step survived.
+        forward_cap: forward velocity above which the forward term stops growing [m/s]; None for
+            no cap (the reference).
+        fall: added once on the step that ends the episode by a fall (tilt limit) (negative).
     """
 
     forward: float = 2000.0
@@ -84,6 +88,17 @@ class RewardWeights:
     contact_mismatch: float = -0.5
     stability: float = -2.0
     alive: float = 0.0
+    forward_cap: float | None = None
+    fall: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("forward", "lateral", "contact_match", "contact_mismatch", "stability", "alive", "fall"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise ConfigError("RewardWeights", name, value, "a finite number")
+        cap = self.forward_cap
+        if cap is not None and not (isinstance(cap, (int, float)) and math.isfinite(cap) and cap > 0):
+            raise ConfigError("RewardWeights", "forward_cap", cap, "None or > 0 m/s")
 
 
 #: Episodes terminate when |roll| or |pitch| exceeds this [rad].
@@ -95,6 +110,11 @@ REWARD_SETS: dict[str, RewardWeights] = {
     # The same terms with the forward term scaled to the size of the others, tilt penalised less
     # harshly and a bonus for staying up: it rewards speed without drowning the balance terms.
     "balanced": RewardWeights(forward=20.0, lateral=-4.0, stability=-0.01, alive=1.0),
+    # The reference terms with the forward term capped at 1 m/s (Froude 0.6 at the default hip
+    # height) and a fall penalty of 25 steps at the cap: the reference reward grows without bound
+    # with speed, and the policy trained on it ran at 1.7-1.9 m/s and fell on 5-20 % of unseen
+    # terrains; this one asks for a speed that is enough and for never falling.
+    "robust": RewardWeights(forward_cap=1.0, fall=-50_000.0),
 }
 
 
@@ -253,7 +273,7 @@ class QuadrupedWalkEnv(gym.Env):
         if not np.isfinite(a).all():
             bad = np.flatnonzero(~np.isfinite(a)).tolist()
             raise ActionError(f"action holds NaN or infinite values at indices {bad}")
-        a = np.clip(a, -1.0, 1.0)
+        a = np.minimum(np.maximum(a, -1.0), 1.0)
         if self.adaptive:
             return a[:4] * self._delta_scales, a[4:].reshape(4, 3) * self.residual_scale
         return None, a.reshape(4, 3) * self.residual_scale
@@ -294,22 +314,25 @@ class QuadrupedWalkEnv(gym.Env):
 
     # ------------------------------------------------------------------ reward
     def _get_rew(
-        self, r: SensorReading, rpy: np.ndarray, x_before: float, swing: np.ndarray
+        self, r: SensorReading, rpy: np.ndarray, x_before: float, swing: np.ndarray, fell: bool = False
     ) -> tuple[float, dict[str, float]]:
         """Reward and its terms (``info["reward/<term>"]``); they sum to the reward."""
         w = self.weights
         vx = (r.body_pos[0] - x_before) / self.dt_policy
-        rpy_deg = np.degrees(rpy)
-        match = np.where(swing, r.foot_contact == 0.0, r.foot_contact == 1.0)
-        n_match = int(match.sum())
+        if w.forward_cap is not None:
+            vx = min(vx, w.forward_cap)
+        roll, pitch, yaw = (math.degrees(v) for v in rpy.tolist())
+        # A leg matches its phase when it is in contact exactly when it is in stance.
+        n_match = int(np.count_nonzero((r.foot_contact == 1.0) != swing))
         terms = {
-            "forward": w.forward * vx,
-            "lateral": w.lateral * abs(float(r.body_linvel[1])),
-            "contact": w.contact_match * n_match + w.contact_mismatch * (4 - n_match),
-            "stability": w.stability * float(rpy_deg @ rpy_deg),
-            "alive": w.alive,
+            "reward/forward": w.forward * float(vx),
+            "reward/lateral": w.lateral * abs(float(r.body_linvel[1])),
+            "reward/contact": float(w.contact_match * n_match + w.contact_mismatch * (4 - n_match)),
+            "reward/stability": w.stability * (roll * roll + pitch * pitch + yaw * yaw),
+            "reward/alive": float(w.alive),
+            "reward/fall": float(w.fall) if fell else 0.0,
         }
-        return float(sum(terms.values())), {f"reward/{k}": float(v) for k, v in terms.items()}
+        return float(sum(terms.values())), terms
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
@@ -386,8 +409,8 @@ class QuadrupedWalkEnv(gym.Env):
             return self._last_obs.copy(), 0.0, True, False, self._info(diverged=True, terms={})
         self._last_obs = obs
         rpy = quat_to_rpy(r.body_quat)
-        reward, terms = self._get_rew(r, rpy, x_before, swing)
         terminated = bool(abs(rpy[0]) > _TILT_LIMIT or abs(rpy[1]) > _TILT_LIMIT)
+        reward, terms = self._get_rew(r, rpy, x_before, swing, fell=terminated)
         truncated = (not terminated) and self._steps >= self.max_episode_steps
         return obs.copy(), reward, terminated, truncated, self._info(diverged=False, terms=terms)
 

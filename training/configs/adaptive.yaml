@@ -1,12 +1,15 @@
-# The preset that produced the shipped adaptive-gait policy (policies/adaptive_gait/).
+# The preset that produced the shipped adaptive-gait policy (policies/adaptive_gait/): the
+# reference environment (69-D observation, 16-D action) with the "robust" reward set (the
+# reference terms, forward term capped at 1 m/s, fall penalty); the shipped model is the checkpoint
+# that training/select_checkpoint.py picked on validation terrains.
 env: adaptive
-total_timesteps: 2600000
+total_timesteps: 2400000
 seed: 0
 n_envs: 8
 vec_env: dummy
 train_terrain_seeds: 200
 terrain_level: 4
-reward: reference
+reward: robust
 observation: reference
 episode_seconds: 30.0
 randomize: true
@@ -22,5 +25,5 @@ net_arch: [128, 128]
 log_std_init: -0.5
 checkpoint_every: 100000
 eval_every: 100000
-eval_terrain_seeds: [10000, 10001, 10002, 10003]
+eval_terrain_seeds: [10000, 10001, 10002, 10003, 10004, 10005, 10006, 10007]
 eval_seconds: 17.0
