@@ -19,6 +19,7 @@ chosen model and its VecNormalize statistics to ``DIR/final_model.zip`` and
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
 import sys
 from dataclasses import asdict
@@ -57,6 +58,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed-start", type=int, default=10_000)
     p.add_argument("--min-step", type=int, default=0, help="ignore checkpoints before this step")
     p.add_argument("--export", type=Path, help="copy the chosen policy and the run's records here")
+    p.add_argument(
+        "--reuse", action="store_true", help="take the rows of an existing RUN/selection.json (same settings)"
+    )
     args = p.parse_args(argv)
 
     config = TrainConfig.from_dict(yaml.safe_load((args.run_dir / "config.yaml").read_text()))
@@ -70,7 +74,18 @@ def main(argv: list[str] | None = None) -> int:
     ckpts = sorted(
         c for c in (args.run_dir / "checkpoints").iterdir() if c.is_dir() and not c.name.endswith(".partial")
     )
-    rows = []
+    previous = args.run_dir / "selection.json"
+    if args.reuse and previous.is_file():
+        record = json.loads(previous.read_text())
+        same = (record["validation_terrain_seeds"], record["seconds"]) == (seeds, args.seconds)
+        if not same:
+            p.error(f"{previous} was made with other validation seeds or trial length; run without --reuse")
+        rows = [r for r in record["rows"] if r["step"] >= args.min_step]
+        for r in rows:
+            verify_checkpoint(args.run_dir / "checkpoints" / r["checkpoint"])
+        ckpts = []
+    else:
+        rows = []
     for ckpt in ckpts:
         meta = verify_checkpoint(ckpt)
         if meta["step"] < args.min_step:

@@ -1,11 +1,11 @@
 env: adaptive
-total_timesteps: 2600000
+total_timesteps: 2400000
 seed: 0
 n_envs: 8
 vec_env: dummy
 train_terrain_seeds: 200
 terrain_level: 4
-reward: reference
+reward: robust
 observation: reference
 episode_seconds: 30.0
 policy_dt: 0.02
@@ -30,4 +30,8 @@ eval_terrain_seeds:
 - 10001
 - 10002
 - 10003
+- 10004
+- 10005
+- 10006
+- 10007
 eval_seconds: 17.0
