@@ -225,6 +225,9 @@ def test_checkpoint_selection_evaluates_every_checkpoint_and_exports(tiny_run, t
     assert (out / "final_model.zip").read_bytes() == (chosen / "model.zip").read_bytes()
     assert (out / "vec_normalize.pkl").read_bytes() == (chosen / "vec_normalize.pkl").read_bytes()
     assert (out / "config.yaml").is_file() and json.loads((out / "selection.json").read_text()) == record
+    training_command, selection_command = (out / "command.txt").read_text().splitlines()
+    assert training_command == (copy / "command.txt").read_text().strip()
+    assert "select_checkpoint" in selection_command and "--export" in selection_command
     LoadedPolicy(out / "final_model.zip", out / "vec_normalize.pkl")  # loads as a whole policy
 
 

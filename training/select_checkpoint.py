@@ -13,13 +13,16 @@ the checkpoints rather than the answer by default.
 
 Writes ``RUN/selection.json`` (every checkpoint's row and the choice). ``--export DIR`` copies the
 chosen model and its VecNormalize statistics to ``DIR/final_model.zip`` and
-``DIR/vec_normalize.pkl`` with ``DIR/selection.json``, and the run's records beside them.
+``DIR/vec_normalize.pkl`` with ``DIR/selection.json``, and the run's records beside them; the
+exported ``command.txt`` holds the training command and then this one. ``--reuse`` takes the rows
+of an existing ``RUN/selection.json`` (same seeds and trial length) instead of evaluating again.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import shlex
 import shutil
 import sys
 from dataclasses import asdict
@@ -29,7 +32,14 @@ import yaml
 
 from quadctl.evaluation import RowSummary, run_trial
 from quadctl.gait import GaitParams, resolve_gait
-from quadctl.training import LoadedPolicy, TrainConfig, make_env, verify_checkpoint, write_json_atomic
+from quadctl.training import (
+    LoadedPolicy,
+    TrainConfig,
+    command_line,
+    make_env,
+    verify_checkpoint,
+    write_json_atomic,
+)
 
 RUN_RECORDS = ("config.yaml", "command.txt", "versions.json", "timing.json", "learning_curve.csv", "learning_curve.png")
 
@@ -122,6 +132,9 @@ def main(argv: list[str] | None = None) -> int:
         for name in RUN_RECORDS:
             if (args.run_dir / name).is_file():
                 shutil.copyfile(args.run_dir / name, out / name)
+        # The policy's command.txt: the training command, then this selection command.
+        with open(out / "command.txt", "a") as fh:
+            fh.write((command_line() if argv is None else shlex.join(["python", __file__, *argv])) + "\n")
         write_json_atomic(out / "selection.json", record)
         print(f"exported to {out}")
     return 0
