@@ -370,12 +370,18 @@ def evaluate_policy_rows(
     seconds: float,
     hip_height: float,
     label: str,
+    reset_seed_start: int = 0,
+    terrain_label: str = "rough (held out)",
 ) -> tuple[RowSummary, list[TrialResult]]:
-    """Trials of ``policy`` on held-out terrains (one per seed), summarised."""
+    """Trials of ``policy`` in ``config``'s environment, one per terrain seed (a seed may repeat),
+    with perturbed starts from reset seeds ``reset_seed_start + i``, summarised."""
     env = make_env(config, terrain_seeds, episode_seconds=seconds + 1.0)
-    trials = [run_trial(env, policy, seconds=seconds, seed=i, terrain_seed=s) for i, s in enumerate(terrain_seeds)]
+    trials = [
+        run_trial(env, policy, seconds=seconds, seed=reset_seed_start + i, terrain_seed=s)
+        for i, s in enumerate(terrain_seeds)
+    ]
     env.close()
-    return RowSummary.from_trials(label, "rough (held out)", trials, hip_height), trials
+    return RowSummary.from_trials(label, terrain_label, trials, hip_height), trials
 
 
 # ---------------------------------------------------------------------------- run records

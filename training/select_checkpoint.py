@@ -30,13 +30,13 @@ from pathlib import Path
 
 import yaml
 
-from quadctl.evaluation import RowSummary, run_trial
+from quadctl.evaluation import RowSummary
 from quadctl.gait import GaitParams, resolve_gait
 from quadctl.training import (
     LoadedPolicy,
     TrainConfig,
     command_line,
-    make_env,
+    evaluate_policy_rows,
     verify_checkpoint,
     write_json_atomic,
 )
@@ -49,10 +49,8 @@ def evaluate_checkpoint(
 ) -> RowSummary:
     """Validation row of one checkpoint (reset seeds 5000 + i, terrain seeds ``seeds``)."""
     policy = LoadedPolicy(checkpoint / "model.zip", checkpoint / "vec_normalize.pkl")
-    env = make_env(config, seeds, episode_seconds=seconds + 1.0)
-    trials = [run_trial(env, policy, seconds=seconds, seed=5000 + i, terrain_seed=s) for i, s in enumerate(seeds)]
-    env.close()
-    return RowSummary.from_trials(checkpoint.name, "validation", trials, hip_height)
+    row, _ = evaluate_policy_rows(config, policy, seeds, seconds, hip_height, checkpoint.name, 5000, "validation")
+    return row
 
 
 def choose(rows: list[dict]) -> dict:
