@@ -6,7 +6,7 @@ and each specific class carries the values needed to investigate the failure.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 
 
 class QuadctlError(Exception):
@@ -22,6 +22,14 @@ class ConfigError(QuadctlError, ValueError):
         self.value = value
         self.allowed = allowed
         super().__init__(f"{owner}.{field} = {value!r} is invalid; allowed: {allowed}")
+
+
+def reject_unknown_fields(owner: str, known: Iterable[str], data: Mapping[str, object]) -> None:
+    """Raise :class:`ConfigError` for the first key of ``data`` that is not a field of ``owner``."""
+    names = set(known)
+    for key in data:
+        if key not in names:
+            raise ConfigError(owner, key, data[key], f"one of {sorted(names)}")
 
 
 class UnknownNameError(QuadctlError, KeyError):

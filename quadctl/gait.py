@@ -23,7 +23,7 @@ from typing import NamedTuple
 import numpy as np
 import yaml
 
-from quadctl.errors import ConfigError
+from quadctl.errors import ConfigError, reject_unknown_fields
 from quadctl.robot import LEG_NAMES, Robot
 
 #: Leg phase offsets in ``LEG_NAMES`` order (FL, FR, RL, RR): diagonal pairs in phase.
@@ -119,10 +119,7 @@ class GaitParams:
     @classmethod
     def from_dict(cls, data: dict[str, float]) -> GaitParams:
         """Build from a dictionary; unknown keys raise :class:`ConfigError`."""
-        known = {f.name for f in fields(cls)}
-        for key in data:
-            if key not in known:
-                raise ConfigError("GaitParams", key, data[key], f"one of {sorted(known)}")
+        reject_unknown_fields("GaitParams", (f.name for f in fields(cls)), data)
         return cls(**{k: float(v) for k, v in data.items()})
 
     def nominal_speed(self) -> float:

@@ -39,7 +39,7 @@ import yaml
 from quadctl import paths
 from quadctl.envs import AdaptiveGaitEnv, ResidualWalkEnv
 from quadctl.envs.base import REWARD_SETS, QuadrupedWalkEnv
-from quadctl.errors import CheckpointError, ConfigError, UnknownNameError
+from quadctl.errors import CheckpointError, ConfigError, UnknownNameError, reject_unknown_fields
 from quadctl.evaluation import RowSummary, TrialResult, run_trial
 from quadctl.gait import GaitParams, resolve_gait
 from quadctl.terrain import DEFAULT_LEVEL, LEVELS
@@ -156,10 +156,7 @@ class TrainConfig:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
         """Build from a (YAML) mapping; unknown keys raise :class:`ConfigError`."""
-        known = {f.name for f in fields(cls)}
-        for key in data:
-            if key not in known:
-                raise ConfigError("TrainConfig", key, data[key], f"one of {sorted(known)}")
+        reject_unknown_fields("TrainConfig", (f.name for f in fields(cls)), data)
         values = dict(data)
         for key in ("net_arch", "eval_terrain_seeds"):
             if key in values:
