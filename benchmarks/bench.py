@@ -4,14 +4,17 @@ Every figure is the median of ``--repeats`` runs, and the speeds are also given 
 a reference measured in the same process (the closed-form IK, raw ``mj_step`` replaying the same
 controls on the same world), because the machines are shared and noisy.
 
-    python benchmarks/bench.py [--repeats 5] [--json benchmarks/results/bench.json]
+    python benchmarks/bench.py [--repeats 7] [--json benchmarks/results/bench.json]
 
 Figures:
-    ik_us_per_tick            QP IK (persistent OSQP), all four legs, warm start, along the baseline
-                              gait's foot trajectory at the controller rate (50 Hz)
-    ik_extrapolate_us_per_tick  the same with IKConfig(extrapolate=True), for comparison
+    ik_us_per_tick            QP IK (default IKConfig: closed-form QP solutions where no bound is
+                              active, persistent OSQP otherwise), all four legs, warm start, along
+                              the baseline gait's foot trajectory at the controller rate (50 Hz)
+    ik_osqp_us_per_tick       the same with every QP solved by OSQP (IKConfig(closed_form=False))
+    ik_extrapolate_us_per_tick  the default with IKConfig(extrapolate=True), for comparison
     ik_qps_per_tick           mean Gauss-Newton QPs per tick of the default IK
-    ik_daqp_us_per_tick       the same through qpsolvers/daqp, for comparison
+    ik_backend_share          share of those QPs that had an active bound and went to OSQP
+    ik_daqp_us_per_tick       every QP through qpsolvers/daqp, for comparison
     analytic_ik_us_per_tick   closed-form IK on the same targets (reference)
     ik_max_err_m              largest foot error of the QP IK on those reachable targets
     ik_extrapolate_max_err_m  the same with IKConfig(extrapolate=True)
@@ -21,6 +24,8 @@ Figures:
     env_vs_raw_ratio          env_sim_s_per_wall_s / raw_mj_sim_s_per_wall_s
     env_us_per_step           wall time of one AdaptiveGaitEnv step (20 ms simulated)
     env_ik_us_per_step        of which spent in the QP IK
+    env_ik_qps_per_step       Gauss-Newton QPs per env step (random residuals move the targets more)
+    env_ik_backend_share      share of those QPs that went to OSQP
     raw_us_per_policy_step    raw mj_step for the same 20 ms of simulated time
 """
 
@@ -60,19 +65,22 @@ def gait_targets(robot, ticks: int) -> np.ndarray:
     return out
 
 
-def time_ik(robot, targets: np.ndarray, config: IKConfig) -> tuple[float, float, float]:
-    """(median us per tick, worst foot error [m], mean QPs per tick), the first 20 ticks excluded."""
+def time_ik(robot, targets: np.ndarray, config: IKConfig) -> tuple[float, float, float, float]:
+    """(median us per tick, worst foot error [m], mean QPs per tick, share of the QPs solved by the
+    backend rather than in closed form), the first 20 ticks excluded."""
     ik = WholeLegIK(robot, config)
-    times, qps, solutions = [], [], []
+    times, qps, backend, solutions = [], [], [], []
     for target in targets:
         t = time.perf_counter()
         res = ik.solve(target)
         times.append(time.perf_counter() - t)
         qps.append(res.iterations)
+        backend.append(res.backend_solves)
         solutions.append(res.q)
     # Checked after the timed loop, so that the check's own allocations do not disturb the timing.
     worst = max(float(np.abs(forward_kinematics(robot, q) - t).max()) for q, t in zip(solutions, targets, strict=True))
-    return statistics.median(times[20:]) * 1e6, worst, float(np.mean(qps[20:]))
+    share = sum(backend[20:]) / max(sum(qps[20:]), 1)
+    return statistics.median(times[20:]) * 1e6, worst, float(np.mean(qps[20:])), share
 
 
 def time_analytic(robot, targets: np.ndarray) -> float:
@@ -117,18 +125,22 @@ def baseline_and_raw(robot, seconds: float) -> tuple[float, float]:
     return baseline, raw
 
 
-def env_speed(steps: int, seed: int) -> tuple[float, float, float]:
-    """(sim-s per wall-s, wall us per policy step, of which us in the IK) of AdaptiveGaitEnv."""
+def env_speed(steps: int, seed: int) -> tuple[float, float, float, float, float]:
+    """(sim-s per wall-s, wall us per policy step, of which us in the IK, IK QPs per step, share
+    of them solved by the backend) of AdaptiveGaitEnv."""
     env = AdaptiveGaitEnv(model_path=paths.WORLD_TRAIN_PATH)
     env.reset(seed=seed)
     ik = env.controller.ik
     solve = ik.solve
     ik_time = [0.0]
+    counts = [0, 0]
 
     def timed_solve(*args, **kwargs):
         t0 = time.perf_counter()
         out = solve(*args, **kwargs)
         ik_time[0] += time.perf_counter() - t0
+        counts[0] += out.iterations
+        counts[1] += out.backend_solves
         return out
 
     ik.solve = timed_solve
@@ -143,14 +155,15 @@ def env_speed(steps: int, seed: int) -> tuple[float, float, float]:
             env.reset()
     wall = time.perf_counter() - t
     env.close()
-    return sim_time / wall, wall / steps * 1e6, ik_time[0] / steps * 1e6
+    qps, share = counts[0] / steps, counts[1] / max(counts[0], 1)
+    return sim_time / wall, wall / steps * 1e6, ik_time[0] / steps * 1e6, qps, share
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--ticks", type=int, default=2000, help="IK ticks per repeat")
-    p.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per speed repeat")
+    p.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per speed repeat")
     p.add_argument("--json", type=Path, default=Path("benchmarks/results/bench.json"))
     args = p.parse_args()
 
@@ -160,8 +173,10 @@ def main() -> None:
         k: []
         for k in (
             "ik_us_per_tick",
+            "ik_osqp_us_per_tick",
             "ik_extrapolate_us_per_tick",
             "ik_qps_per_tick",
+            "ik_backend_share",
             "ik_daqp_us_per_tick",
             "analytic_ik_us_per_tick",
             "ik_max_err_m",
@@ -172,21 +187,26 @@ def main() -> None:
             "env_vs_raw_ratio",
             "env_us_per_step",
             "env_ik_us_per_step",
+            "env_ik_qps_per_step",
+            "env_ik_backend_share",
             "raw_us_per_policy_step",
             "ik_vs_analytic_ratio",
         )
     }
     for r in range(args.repeats):
-        ik_us, err, qps = time_ik(robot, targets, IKConfig())
-        ex_us, ex_err, _ = time_ik(robot, targets, IKConfig(extrapolate=True))
-        daqp_us, _, _ = time_ik(robot, targets, IKConfig(solver="daqp"))
+        ik_us, err, qps, share = time_ik(robot, targets, IKConfig())
+        osqp_us, _, _, _ = time_ik(robot, targets, IKConfig(closed_form=False))
+        ex_us, ex_err, _, _ = time_ik(robot, targets, IKConfig(extrapolate=True))
+        daqp_us, _, _, _ = time_ik(robot, targets, IKConfig(solver="daqp", closed_form=False))
         an_us = time_analytic(robot, targets)
         baseline, raw = baseline_and_raw(robot, args.seconds)
-        env, env_us, env_ik_us = env_speed(round(args.seconds / CONTROL_DT), seed=r)
+        env, env_us, env_ik_us, env_qps, env_share = env_speed(round(args.seconds / CONTROL_DT), seed=r)
         for k, v in (
             ("ik_us_per_tick", ik_us),
+            ("ik_osqp_us_per_tick", osqp_us),
             ("ik_extrapolate_us_per_tick", ex_us),
             ("ik_qps_per_tick", qps),
+            ("ik_backend_share", share),
             ("ik_daqp_us_per_tick", daqp_us),
             ("analytic_ik_us_per_tick", an_us),
             ("ik_max_err_m", err),
@@ -197,6 +217,8 @@ def main() -> None:
             ("env_vs_raw_ratio", env / raw),
             ("env_us_per_step", env_us),
             ("env_ik_us_per_step", env_ik_us),
+            ("env_ik_qps_per_step", env_qps),
+            ("env_ik_backend_share", env_share),
             ("raw_us_per_policy_step", CONTROL_DT / raw * 1e6),
             ("ik_vs_analytic_ratio", ik_us / an_us),
         ):

@@ -18,6 +18,7 @@ instead of following the ground. ``attitude_gain = 0`` turns it off.
 from __future__ import annotations
 
 import math
+from operator import add
 from typing import NamedTuple
 
 import numpy as np
@@ -53,10 +54,39 @@ class ControlOutput(NamedTuple):
     ik_failed: bool
 
 
-def _rotation_rp(roll: float, pitch: float) -> np.ndarray:
-    """R_y(pitch) @ R_x(roll)."""
+def _finite_floats(name: str, value: np.ndarray | list[float], shape: tuple[int, ...]) -> list[float]:
+    """``value`` as a flat list of floats; :class:`ActionError` unless it has ``shape`` (or, as a
+    flat list, as many elements) and is finite."""
+    if isinstance(value, list) and len(value) == math.prod(shape):
+        values = value  # already flat (the environments pass lists)
+    else:
+        try:
+            a = np.asarray(value, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise ActionError(f"{name} cannot be read as numbers: {exc}") from exc
+        if a.shape != shape:
+            raise ActionError(f"{name} must have shape {shape}; got {a.shape}")
+        values = a.ravel().tolist()
+    # One sum on the hot path; only a non-finite sum (NaN, inf or an overflow) gets the full check.
+    try:
+        total = sum(values)
+    except TypeError as exc:
+        raise ActionError(f"{name} must hold numbers: {exc}") from exc
+    if not math.isfinite(total) and not all(map(math.isfinite, values)):
+        raise ActionError(f"{name} must be finite; got {values!r}")
+    return values
+
+
+def _rotate_rows_rp(p: list[float], roll: float, pitch: float) -> list[float]:
+    """Rows of ``p`` (12 floats, leg-major x y z) times ``R_y(pitch) @ R_x(roll)``, i.e. each row
+    is mapped by ``R^T``: level-frame targets seen from the tilted body."""
     cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    return np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
+    spsr, spcr, cpsr, cpcr = sp * sr, sp * cr, cp * sr, cp * cr
+    out: list[float] = []
+    for i in range(0, 12, 3):
+        x, y, z = p[i], p[i + 1], p[i + 2]
+        out += (x * cp - z * sp, x * spsr + y * cr + z * cpsr, x * spcr - y * sr + z * cpcr)
+    return out
 
 
 class BaselineController:
@@ -99,7 +129,7 @@ class BaselineController:
         self.heading_gain = float(heading_gain)
         self.max_stride_delta = float(max_stride_delta)
         # +1 for left legs (y > 0): they lengthen their stroke to turn right.
-        self._side = np.array([1.0 if leg.p_hip_in_body[1] > 0 else -1.0 for leg in robot.legs])
+        self._side = [1.0 if leg.p_hip_in_body[1] > 0 else -1.0 for leg in robot.legs]
         self._heading: float | None = None
         self.gait = TrotGait(robot)
         self.ik = WholeLegIK(robot, ik_config)
@@ -116,8 +146,9 @@ class BaselineController:
         self.ik_failures = 0
         self._heading = None
 
-    def _residuals(self) -> np.ndarray:
-        return np.zeros((4, 3))
+    def _residuals(self) -> list[float] | None:
+        """(12,) foot residuals to add to the gait's targets [m], or None for none."""
+        return None
 
     def standing_targets(self) -> ControlOutput:
         """Joint targets of the neutral stance at the current body height (no stepping)."""
@@ -135,25 +166,30 @@ class BaselineController:
         """
         if not (math.isfinite(dt) and dt > 0):
             raise ConfigError("BaselineController.step", "dt", dt, "> 0 s")
-        rpy = None
         stride_delta = None
         if body_rpy is not None:
-            arr = np.asarray(body_rpy, dtype=float)
-            rpy = arr.tolist() if arr.shape == (3,) else None
-            if rpy is None or not all(math.isfinite(v) for v in rpy):
-                raise ActionError(f"body_rpy must be 3 finite angles [rad]; got {arr!r}")
+            try:
+                values = body_rpy.tolist() if isinstance(body_rpy, np.ndarray) else body_rpy
+                roll, pitch, yaw = (float(v) for v in values)
+            except (TypeError, ValueError):
+                roll = math.nan
+            if not (math.isfinite(roll) and math.isfinite(pitch) and math.isfinite(yaw)):
+                raise ActionError(f"body_rpy must be 3 finite angles [rad]; got {body_rpy!r}")
             if self._heading is None:
-                self._heading = rpy[2]
-            yaw_error = (rpy[2] - self._heading + math.pi) % (2 * math.pi) - math.pi
+                self._heading = yaw
+            yaw_error = (yaw - self._heading + math.pi) % (2 * math.pi) - math.pi
             limit = self.max_stride_delta
-            stride_delta = self._side * min(max(self.heading_gain * yaw_error, -limit), limit)
-        self.gait.advance(dt, self.params)
-        state = self.gait.foot_targets(self.params, stride_delta)
-        p = state.p_feet + self._residuals()
-        if rpy is not None and self.attitude_gain > 0.0:
-            rot = _rotation_rp(self.attitude_gain * rpy[0], self.attitude_gain * rpy[1])
-            p = p @ rot  # row-wise R^T p: level-frame targets seen from the tilted body
-        return self._solve(p, state.swing, state.leg_phase)
+            delta = min(max(self.heading_gain * yaw_error, -limit), limit)
+            stride_delta = [side * delta for side in self._side]
+        params = self.params
+        self.gait.advance(dt, params)
+        p, swing, leg_phase, _ = self.gait.foot_targets_lists(params, stride_delta)
+        residuals = self._residuals()
+        if residuals is not None:
+            p = [a + b for a, b in zip(p, residuals, strict=True)]
+        if body_rpy is not None and self.attitude_gain > 0.0:
+            p = _rotate_rows_rp(p, self.attitude_gain * roll, self.attitude_gain * pitch)
+        return self._solve(np.array(p).reshape(4, 3), np.array(swing), np.array(leg_phase))
 
     def _solve(self, p: np.ndarray, swing: np.ndarray, leg_phase: np.ndarray) -> ControlOutput:
         result = self.ik.solve(p)
@@ -188,12 +224,17 @@ class AdaptiveController(BaselineController):
         if not (np.isfinite(residual_scale) and residual_scale >= 0):
             raise ConfigError("AdaptiveController", "residual_scale", residual_scale, ">= 0 m")
         self.residual_scale = float(residual_scale)
-        self.residuals = np.zeros((4, 3))
-        self._lo, self._hi = self.ranges.lows(), self.ranges.highs()
+        self._residual_list = [0.0] * 12
+        self._lo_list, self._hi_list = self.ranges.lows().tolist(), self.ranges.highs().tolist()
+
+    @property
+    def residuals(self) -> np.ndarray:
+        """(4, 3) the foot residuals in force [m] (a copy)."""
+        return np.array(self._residual_list).reshape(4, 3)
 
     def reset(self, q_measured: np.ndarray | None = None, phase: float = 0.0) -> None:
         super().reset(q_measured, phase)
-        self.residuals = np.zeros((4, 3))
+        self._residual_list = [0.0] * 12
 
     def apply_action(self, param_deltas: np.ndarray | None, residuals: np.ndarray | None) -> None:
         """Accumulate gait-parameter deltas and set the foot residuals.
@@ -201,20 +242,22 @@ class AdaptiveController(BaselineController):
         Args:
             param_deltas: (4,) increments in ``PARAM_NAMES`` order (units of each parameter), or
                 None; the sums are clamped to the ranges.
-            residuals: (4, 3) foot offsets in the body frame [m], or None; each component is
-                clamped to ``[-residual_scale, residual_scale]``.
+            residuals: (4, 3) foot offsets in the body frame [m] (or a flat list of 12, leg-major),
+                or None; each component is clamped to ``[-residual_scale, residual_scale]``.
         """
         if param_deltas is not None:
-            d = np.asarray(param_deltas, dtype=float)
-            if d.shape != (4,) or not np.isfinite(d).all():
-                raise ActionError(f"param_deltas must be 4 finite numbers; got shape {d.shape}")
-            values = np.minimum(np.maximum(self.params.as_array() + d, self._lo), self._hi)
-            self.params = GaitParams.from_array(values, self.params.duty_factor)
+            d = _finite_floats("param_deltas", param_deltas, (4,))
+            p = self.params
+            current = (p.step_height, p.step_length, p.cycle_time, p.body_height)
+            values = [
+                lo if v < lo else hi if v > hi else v
+                for v, lo, hi in zip(map(add, current, d), self._lo_list, self._hi_list, strict=True)
+            ]
+            self.params = GaitParams(*values, duty_factor=p.duty_factor)
         if residuals is not None:
-            r = np.asarray(residuals, dtype=float)
-            if r.shape != (4, 3) or not np.isfinite(r).all():
-                raise ActionError(f"residuals must be (4, 3) finite numbers; got shape {r.shape}")
-            self.residuals = np.minimum(np.maximum(r, -self.residual_scale), self.residual_scale)
+            bound = self.residual_scale
+            r = _finite_floats("residuals", residuals, (4, 3))
+            self._residual_list = [-bound if v < -bound else bound if v > bound else v for v in r]
 
-    def _residuals(self) -> np.ndarray:
-        return self.residuals
+    def _residuals(self) -> list[float]:
+        return self._residual_list

@@ -36,7 +36,8 @@ _POW_REV = 5 - _POW
 SWING_X_CONTROL = np.array([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0])
 SWING_Z_CONTROL = np.array([0.0, 0.0, 1.6, 1.6, 0.0, 0.0])
 # Bernstein -> monomial: b_i(s) = sum_j _BERNSTEIN_TO_POWER[j, i] s^j, so the two swing curves are
-# (s^0 .. s^5) @ _SWING_POWER, one power and one product for all four legs.
+# polynomials in s with coefficients _SWING_POWER[:, 0] (x) and _SWING_POWER[:, 1] (z), evaluated
+# in Horner form.
 _BERNSTEIN_TO_POWER = np.array(
     [
         [math.comb(5, i) * math.comb(5 - i, j - i) * (-1.0) ** (j - i) if j >= i else 0.0 for i in range(6)]
@@ -44,6 +45,8 @@ _BERNSTEIN_TO_POWER = np.array(
     ]
 )
 _SWING_POWER = _BERNSTEIN_TO_POWER @ np.stack([SWING_X_CONTROL, SWING_Z_CONTROL], axis=1)
+_SWING_X_POWER = tuple(_SWING_POWER[:, 0].tolist())
+_SWING_Z_POWER = tuple(_SWING_POWER[:, 1].tolist())
 
 
 def bezier5(control: np.ndarray, s: float) -> float:
@@ -203,13 +206,18 @@ class TrotGait:
     """
 
     def __init__(self, robot: Robot, offsets: np.ndarray | None = None) -> None:
-        self.offsets = TROT_OFFSETS.copy() if offsets is None else np.asarray(offsets, dtype=float)
+        self.offsets = np.array(TROT_OFFSETS if offsets is None else offsets, dtype=float)
         if self.offsets.shape != (len(LEG_NAMES),):
             raise ConfigError("TrotGait", "offsets", self.offsets.shape, "shape (4,)")
         #: (4, 3) neutral foot positions at zero height (x, y of the flexion joints) [m].
         self.p_neutral = np.array([leg.p_hip_in_body + leg.hip_offset for leg in robot.legs])
         self.p_neutral[:, 2] = 0.0
         self.phase = 0.0
+        # Read-only, so the plain-list copies used on every tick cannot go stale.
+        self.offsets.flags.writeable = False
+        self.p_neutral.flags.writeable = False
+        self._offsets = self.offsets.tolist()
+        self._neutral = self.p_neutral.tolist()
 
     def reset(self, phase: float = 0.0) -> None:
         """Restart the cycle at ``phase`` in [0, 1)."""
@@ -226,21 +234,55 @@ class TrotGait:
             params: gait parameters.
             stride_delta: optional (4,) per-leg change of stroke length [m] (steering).
         """
-        leg_phase = (self.phase + self.offsets) % 1.0
-        if stride_delta is None:
-            length = params.step_length
-        else:
-            length = np.maximum(params.step_length + stride_delta, 0.0)
-        half = 0.5 * length
+        delta = None
+        if stride_delta is not None:
+            delta = np.asarray(stride_delta, dtype=float)
+            if delta.shape != (4,):
+                raise ConfigError("TrotGait.foot_targets", "stride_delta", delta.shape, "shape (4,)")
+            delta = delta.tolist()
+        p, swing, leg_phase, progress = self.foot_targets_lists(params, delta)
+        return GaitState(np.array(p).reshape(4, 3), np.array(swing), np.array(leg_phase), np.array(progress))
+
+    def foot_targets_lists(
+        self, params: GaitParams, stride_delta: list[float] | None = None
+    ) -> tuple[list[float], list[bool], list[float], list[float]]:
+        """:meth:`foot_targets` as plain lists: (12,) flat targets (leg-major, x y z) [m], then
+        the (4,) swing flags, leg phases and segment progress.
+
+        Pure Python floats: on four legs this is several times cheaper than the equivalent NumPy
+        expressions, and the controller calls it every tick.
+        """
         duty = params.duty_factor
-        swing = leg_phase >= duty
-        progress = np.where(swing, (leg_phase - duty) * (1.0 / (1.0 - duty)), leg_phase * (1.0 / duty))
-        # Both quintic swing curves (x per half stroke, z per step height) at every leg's progress.
-        xz = (progress[:, None] ** _POW) @ _SWING_POWER
-        p = self.p_neutral.copy()
-        p[:, 0] += np.where(swing, half * xz[:, 0], half - length * progress)
-        p[:, 2] = np.where(swing, params.step_height * xz[:, 1], 0.0) - params.body_height
-        return GaitState(p, swing, leg_phase, progress)
+        inv_swing, inv_stance = 1.0 / (1.0 - duty), 1.0 / duty
+        h, body_height = params.step_height, params.body_height
+        cx0, cx1, cx2, cx3, cx4, cx5 = _SWING_X_POWER
+        cz0, cz1, cz2, cz3, cz4, cz5 = _SWING_Z_POWER
+        p: list[float] = []
+        swing: list[bool] = []
+        leg_phase: list[float] = []
+        progress: list[float] = []
+        phase = self.phase
+        for k in range(4):
+            lp = (phase + self._offsets[k]) % 1.0
+            length = params.step_length
+            if stride_delta is not None:
+                length = max(length + stride_delta[k], 0.0)
+            half = 0.5 * length
+            x0, y0, _ = self._neutral[k]
+            if lp >= duty:
+                s = (lp - duty) * inv_swing
+                # Both quintic swing curves in Horner form (x per half stroke, z per step height).
+                x = x0 + half * (cx0 + s * (cx1 + s * (cx2 + s * (cx3 + s * (cx4 + s * cx5)))))
+                z = h * (cz0 + s * (cz1 + s * (cz2 + s * (cz3 + s * (cz4 + s * cz5))))) - body_height
+            else:
+                s = lp * inv_stance
+                x = x0 + (half - length * s)
+                z = -body_height
+            p += (x, y0, z)
+            swing.append(lp >= duty)
+            leg_phase.append(lp)
+            progress.append(s)
+        return p, swing, leg_phase, progress
 
 
 def save_gait(path: str | Path, name: str, params: GaitParams, source: dict | None = None) -> Path:

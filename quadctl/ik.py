@@ -12,6 +12,14 @@ unreachable targets well posed without slowing the legs that can reach theirs). 
 :func:`build_qp` (so tests can inspect it) and solved by a :class:`QPBackend`; the default keeps one
 persistent OSQP problem and only updates its numbers between solves.
 
+Closed-form steps (``IKConfig.closed_form``, on by default): the QP separates into four 3-variable
+QPs with box bounds. Each leg's unconstrained minimiser ``(J_k^T J_k + lambda_k I)^-1 J_k^T e_k``
+is computed by a 3x3 Cholesky factorisation; when every component lies within its bounds, that is
+the QP's exact solution (the KKT conditions hold with zero multipliers) and the backend is not
+called. When any bound would be violated (about one QP in ten along a random-action rollout) the
+whole QP goes to the backend. Along a trot this is 2-3 times cheaper per tick than calling OSQP
+every iteration, and more exact (OSQP stops at ``osqp_eps``).
+
 An unreachable target ends at the closest configuration within the joint limits that the
 iterations find, with ``reached`` False for that leg; it never raises. A non-finite or misshaped
 input raises :class:`IKInputError`. A QP the backend reports as unsolved is never applied: the
@@ -21,6 +29,8 @@ iteration stops and the result carries the solver status.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from math import isfinite, sqrt
+from operator import add, sub
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -37,8 +47,6 @@ _P_COLS = np.array([c for c in range(NV) for _ in range(3 * (c // 3), c + 1)])
 _P_ROWS = np.array([r for c in range(NV) for r in range(3 * (c // 3), c + 1)])
 _P_INDPTR = np.concatenate([[0], np.cumsum([c % 3 + 1 for c in range(NV)])])
 _P_FLAT = 9 * (_P_COLS // 3) + 3 * (_P_ROWS % 3) + _P_COLS % 3
-# (12, 4): sums the squares of each leg's three error components.
-_LEG_SUM = np.kron(np.eye(4), np.ones((3, 1)))
 
 
 @dataclass(frozen=True)
@@ -60,6 +68,8 @@ class IKConfig:
             forward-kinematics pass made the median tick slower (``benchmarks/bench.py`` measures
             both), and the plain warm start converges further below ``tolerance``.
         osqp_eps: absolute and relative tolerance of OSQP.
+        closed_form: take the QP's solution in closed form when no bound is active at it (see
+            the module docstring); False sends every QP to the backend.
     """
 
     tolerance: float = 5e-5
@@ -72,6 +82,7 @@ class IKConfig:
     solver: str = "osqp"
     osqp_eps: float = 1e-6
     extrapolate: bool = False
+    closed_form: bool = True
 
     def __post_init__(self) -> None:
         positive = {
@@ -136,6 +147,8 @@ class IKResult(NamedTuple):
         iterations: QP iterations run.
         status: ``"converged"``, ``"stationary"`` (no further progress: closest configuration),
             ``"max_iterations"``, or ``"qp_failed:<solver status>"``.
+        backend_solves: how many of the ``iterations`` QPs went to the backend (the others were
+            solved in closed form, see :class:`IKConfig`).
     """
 
     q: np.ndarray
@@ -144,6 +157,7 @@ class IKResult(NamedTuple):
     error_per_leg: np.ndarray
     iterations: int
     status: str
+    backend_solves: int = 0
 
 
 def build_qp(
@@ -310,22 +324,84 @@ def make_backend(config: IKConfig) -> QPBackend:
     return QpsolversBackend(config.solver)
 
 
-def _check_array(name: str, value: object, shape: tuple[int, ...]) -> np.ndarray:
+def _check_array(name: str, value: object, shape: tuple[int, ...]) -> tuple[np.ndarray, list[float]]:
+    """``value`` as a float array of ``shape``, and its values as a flat list."""
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise IKInputError(name, f"cannot be read as a float array ({exc})") from exc
     if arr.shape != shape:
         raise IKInputError(name, f"has shape {arr.shape}; expected {shape}")
-    # One reduction on the hot path; a non-finite sum (NaN, inf, or an overflow) gets the full check.
-    if not np.isfinite(arr.sum()) and not np.isfinite(arr).all():
+    values = arr.ravel().tolist()
+    # One sum on the hot path; only a non-finite sum (NaN, inf, or an overflow) gets the full check.
+    if not isfinite(sum(values)) and not np.isfinite(arr).all():
         bad = np.argwhere(~np.isfinite(arr)).tolist()
         raise IKInputError(name, f"holds NaN or infinite values at indices {bad}")
-    return arr
+    return arr, values
 
 
-def _squared_leg_errors(errors: np.ndarray) -> np.ndarray:
-    return (errors * errors) @ _LEG_SUM
+def _squared_leg_errors(errors: list[float]) -> list[float]:
+    return [errors[i] * errors[i] + errors[i + 1] * errors[i + 1] + errors[i + 2] * errors[i + 2] for i in (0, 3, 6, 9)]
+
+
+def closed_form_step(
+    jac_columns: list[tuple[float, float, float]],
+    errors: list[float],
+    e2_leg: list[float],
+    q: list[float],
+    q_min: list[float],
+    q_max: list[float],
+    config: IKConfig,
+) -> list[float] | None:
+    """The solution of :func:`build_qp`'s QP when no bound is active at it; None otherwise.
+
+    Each leg's step solves ``(J_k^T J_k + lambda_k I) x_k = J_k^T e_k`` by a 3x3 Cholesky
+    factorisation. When all 12 components lie within their bounds, this is the QP's minimiser.
+    None when a component does not (the QP needs a solver) or a pivot is not positive (the
+    damped block is numerically singular).
+
+    Args:
+        jac_columns: the 12 Jacobian columns of :meth:`LegKinematics.jacobian_columns` [m/rad].
+        errors: (12,) target minus current foot positions [m]. e2_leg: (4,) their squared norm
+            per leg [m^2].
+        q: (12,) current joint angles [rad]. q_min, q_max: (12,) joint limits [rad].
+        config: damping and step limit.
+    """
+    step = config.step_limit
+    x: list[float] = []
+    for k in range(4):
+        i = 3 * k
+        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = jac_columns[i], jac_columns[i + 1], jac_columns[i + 2]
+        ex, ey, ez = errors[i], errors[i + 1], errors[i + 2]
+        lam = config.damping + config.error_damping * e2_leg[k]
+        # Cholesky factor L of the damped block P = J^T J + lambda I, then L L^T x = J^T e.
+        p00 = a0 * a0 + a1 * a1 + a2 * a2 + lam
+        if not p00 > 0.0:
+            return None
+        l00 = sqrt(p00)
+        l10 = (a0 * b0 + a1 * b1 + a2 * b2) / l00
+        l20 = (a0 * c0 + a1 * c1 + a2 * c2) / l00
+        d11 = b0 * b0 + b1 * b1 + b2 * b2 + lam - l10 * l10
+        if not d11 > 0.0:
+            return None
+        l11 = sqrt(d11)
+        l21 = (b0 * c0 + b1 * c1 + b2 * c2 - l20 * l10) / l11
+        d22 = c0 * c0 + c1 * c1 + c2 * c2 + lam - l20 * l20 - l21 * l21
+        if not d22 > 0.0:
+            return None
+        l22 = sqrt(d22)
+        y0 = (a0 * ex + a1 * ey + a2 * ez) / l00
+        y1 = (b0 * ex + b1 * ey + b2 * ez - l10 * y0) / l11
+        y2 = (c0 * ex + c1 * ey + c2 * ez - l20 * y0 - l21 * y1) / l22
+        x2 = y2 / l22
+        x1 = (y1 - l21 * x2) / l11
+        x0 = (y0 - l10 * x1 - l20 * x2) / l00
+        x += (x0, x1, x2)
+    # The bounds of build_qp: max(q_min - q, -step) <= x <= min(q_max - q, step).
+    for xj, qj, lo, hi in zip(x, q, q_min, q_max, strict=True):
+        if not (-step <= xj <= step and lo - qj <= xj <= hi - qj):
+            return None
+    return x
 
 
 class WholeLegIK:
@@ -334,6 +410,9 @@ class WholeLegIK:
     The kinematics at the last solution are kept, so a warm-started solve begins without a
     forward-kinematics pass. With ``config.extrapolate``, the extrapolated start ``2 q[t-1] -
     q[t-2]`` is tried too and kept only when it starts closer to the targets.
+
+    The iteration works on plain lists of 12 floats: on 3x3 blocks that is cheaper than NumPy
+    calls, and this runs on every controller tick.
 
     Args:
         robot: the robot (limits and Pinocchio model).
@@ -348,13 +427,15 @@ class WholeLegIK:
         self.backend = make_backend(self.config)
         self._q_min = robot.q_min.copy()
         self._q_max = robot.q_max.copy()
+        self._q_min_list = self._q_min.tolist()
+        self._q_max_list = self._q_max.tolist()
         self._q_warm: np.ndarray | None = None
         self._q_warm_prev: np.ndarray | None = None
         self._kin_at_warm = False  # self.kinematics holds the state at self._q_warm
 
     def reset(self, q: np.ndarray | None = None) -> None:
         """Forget the warm start (or set it to ``q``) and reset the QP backend."""
-        self._q_warm = None if q is None else _check_array("q", q, (NV,)).copy()
+        self._q_warm = None if q is None else _check_array("q", q, (NV,))[0].copy()
         self._q_warm_prev = None
         self._kin_at_warm = False
         self.backend.reset()
@@ -362,26 +443,26 @@ class WholeLegIK:
     def _clip(self, q: np.ndarray) -> np.ndarray:
         return np.minimum(np.maximum(q, self._q_min, out=q), self._q_max, out=q)
 
-    def _start(self, target_flat: np.ndarray, q_current: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        """Start configuration and its error; ``self.kinematics`` is left at that configuration."""
+    def _start(self, target_flat: np.ndarray, q_current: np.ndarray | None) -> np.ndarray:
+        """Start configuration; ``self.kinematics`` is left at that configuration."""
         kin = self.kinematics
         if q_current is not None or self._q_warm is None:
             q = self.robot.q_nominal() if q_current is None else q_current.copy()
             self._clip(q)
             kin.update(q)
-            return q, target_flat - kin.foot_positions().ravel()
+            return q
         q = self._q_warm.copy()
         if not self._kin_at_warm:
             kin.update(q)
-        errors = target_flat - kin.foot_positions().ravel()
         if self.config.extrapolate and self._q_warm_prev is not None:
+            errors = target_flat - kin.foot_positions().ravel()
             q_ex = self._clip(2.0 * q - self._q_warm_prev)
             self._trial.update(q_ex)
             errors_ex = target_flat - self._trial.foot_positions().ravel()
             if errors_ex @ errors_ex < errors @ errors:
                 self.kinematics, self._trial = self._trial, kin
-                return q_ex, errors_ex
-        return q, errors
+                return q_ex
+        return q
 
     def solve(self, p_feet_target: np.ndarray, q_current: np.ndarray | None = None) -> IKResult:
         """Joint angles placing the feet at ``p_feet_target`` (4, 3) [m], body frame.
@@ -391,44 +472,61 @@ class WholeLegIK:
             q_current: (12,) start configuration [rad]; defaults to the previous solution, then to
                 the mid-range configuration. It is clipped into the joint limits first.
         """
-        target = _check_array("p_feet_target", p_feet_target, (4, 3))
+        target, goal = _check_array("p_feet_target", p_feet_target, (4, 3))
         if q_current is not None:
-            q_current = _check_array("q_current", q_current, (NV,))
-        target_flat = target.ravel()
+            q_current = _check_array("q_current", q_current, (NV,))[0]
         cfg = self.config
-        q, errors = self._start(target_flat, q_current)
+        q_arr = self._start(target.ravel(), q_current)
         kin = self.kinematics
+        q = q_arr.tolist()
+        q_min, q_max = self._q_min_list, self._q_max_list
+        p = kin.foot_positions_flat()
+        errors = list(map(sub, goal, p))
         e2 = _squared_leg_errors(errors)
         tol2 = cfg.tolerance * cfg.tolerance
         status = "max_iterations"
-        iterations = 0
+        iterations = backend_solves = 0
         while True:
-            if max(e2.tolist()) <= tol2:
+            if max(e2) <= tol2:
                 status = "converged"
                 break
             if iterations >= cfg.max_iterations:
                 break
-            problem = build_qp(kin.leg_jacobian_blocks(), errors, q, self._q_min, self._q_max, cfg, e2)
-            sol = self.backend.solve(problem)
+            x = None
+            if cfg.closed_form:
+                x = closed_form_step(kin.jacobian_columns(p), errors, e2, q, q_min, q_max, cfg)
+            if x is None:
+                problem = build_qp(
+                    kin.leg_jacobian_blocks(), np.array(errors), q_arr, self._q_min, self._q_max, cfg, np.array(e2)
+                )
+                sol = self.backend.solve(problem)
+                backend_solves += 1
+                if not sol.found:
+                    iterations += 1
+                    status = f"qp_failed:{sol.status}"
+                    self.backend.reset()
+                    break
+                x = sol.x.tolist()
             iterations += 1
-            if not sol.found:
-                status = f"qp_failed:{sol.status}"
-                self.backend.reset()
-                break
-            q += sol.x
-            self._clip(q)
-            kin.update(q)
-            errors = target_flat - kin.foot_positions().ravel()
+            # Within the limits (the QP's bounds keep it there; the clip only removes rounding).
+            q = [lo if v < lo else hi if v > hi else v for v, lo, hi in zip(map(add, q, x), q_min, q_max, strict=True)]
+            q_arr = np.array(q)
+            kin.update(q_arr)
+            p = kin.foot_positions_flat()
+            errors = list(map(sub, goal, p))
             e2_prev, e2 = e2, _squared_leg_errors(errors)
-            if max(e2.tolist()) <= tol2:
+            if max(e2) <= tol2:
                 status = "converged"
                 break
-            if np.abs(sol.x).max() < cfg.min_step or (np.sqrt(e2_prev) - np.sqrt(e2)).max() < cfg.min_improvement:
+            improvement = max([sqrt(a) - sqrt(b) for a, b in zip(e2_prev, e2, strict=True)])
+            if max(map(abs, x)) < cfg.min_step or improvement < cfg.min_improvement:
                 status = "stationary"
                 break
-        err_leg = np.sqrt(e2)
-        reached = err_leg <= cfg.tolerance
+        err_leg = [sqrt(v) for v in e2]
+        reached = [v <= cfg.tolerance for v in err_leg]
         self._q_warm_prev = self._q_warm if status == "converged" else None
-        self._q_warm = q.copy()
+        self._q_warm = q_arr
         self._kin_at_warm = True
-        return IKResult(q, bool(reached.all()), reached, err_leg, iterations, status)
+        return IKResult(
+            q_arr.copy(), all(reached), np.array(reached), np.array(err_leg), iterations, status, backend_solves
+        )

@@ -31,6 +31,8 @@ class LegKinematics:
         # updateFramePlacements, so reading the feet costs four copies, not four SE3 objects.
         self._foot_translations = [self.data.oMf[fid].translation for fid in self._foot_ids]
         self._p_feet = np.empty((4, 3))
+        # Live view of the joint Jacobians (6, 12), world frame, filled by computeJointJacobians.
+        self._joint_jacobians = self.data.J
         self._jac = np.zeros((12, 12))
         self._blocks = np.empty((4, 3, 3))
 
@@ -48,6 +50,30 @@ class LegKinematics:
         t = self._foot_translations
         p[0], p[1], p[2], p[3] = t[0], t[1], t[2], t[3]
         return p
+
+    def foot_positions_flat(self) -> list[float]:
+        """The (4, 3) foot positions of :meth:`foot_positions` as 12 floats, leg-major [m]."""
+        t = self._foot_translations
+        return t[0].tolist() + t[1].tolist() + t[2].tolist() + t[3].tolist()
+
+    def jacobian_columns(self, p_feet_flat: list[float]) -> list[tuple[float, float, float]]:
+        """Column ``j`` of each foot-position Jacobian block as 3 floats, for the 12 joints [m/rad].
+
+        Column ``j`` belongs to leg ``j // 3``: the blocks of :meth:`leg_jacobian_blocks`, read
+        column by column. They come from the joint Jacobians of the last :meth:`update`: a column
+        ``(v, w)`` of the world-frame joint Jacobian moves the foot at ``p`` with ``v + w x p``.
+
+        Args:
+            p_feet_flat: the foot positions of :meth:`foot_positions_flat` at the same update.
+        """
+        v0, v1, v2, w0, w1, w2 = self._joint_jacobians.tolist()
+        cols = []
+        for i in (0, 3, 6, 9):
+            px, py, pz = p_feet_flat[i], p_feet_flat[i + 1], p_feet_flat[i + 2]
+            for j in (i, i + 1, i + 2):
+                wx, wy, wz = w0[j], w1[j], w2[j]
+                cols.append((v0[j] + (wy * pz - wz * py), v1[j] + (wz * px - wx * pz), v2[j] + (wx * py - wy * px)))
+        return cols
 
     def frame_jacobian(self, leg_index: int) -> np.ndarray:
         """(6, 12) Jacobian of a foot frame, linear rows first, body-aligned axes [m/rad, 1]."""

@@ -24,7 +24,7 @@ _DIVERGENCE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQVEL,
     mujoco.mjtWarning.mjWARN_BADQPOS,
 )
-_DIVERGENCE_INDEX = np.array([int(w) for w in _DIVERGENCE_WARNINGS])
+_DIVERGENCE_INDEX = tuple(int(w) for w in _DIVERGENCE_WARNINGS)
 
 
 class SensorReading(NamedTuple):
@@ -39,6 +39,8 @@ class SensorReading(NamedTuple):
         q: (12,) joint positions [rad]. dq: (12,) joint velocities [rad/s].
         foot_pos: (4, 3) foot positions, world [m]. foot_vel: (4, 3) foot velocities, world [m/s].
         foot_contact: (4,) 1.0 where the foot's normal force exceeds the threshold, else 0.0.
+        packed: (65,) every field above but ``time``, concatenated in this order; the fields are
+            views of it.
     """
 
     time: float
@@ -51,15 +53,25 @@ class SensorReading(NamedTuple):
     foot_pos: np.ndarray
     foot_vel: np.ndarray
     foot_contact: np.ndarray
+    packed: np.ndarray
+
+
+#: Length of SensorReading.packed.
+PACKED_SIZE = 65
+
+
+def rpy_from_quat(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """Roll, pitch, yaw [rad] (ZYX convention) of the quaternion ``w + xi + yj + zk``."""
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(min(1.0, max(-1.0, 2 * (w * y - z * x))))
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return roll, pitch, yaw
 
 
 def quat_to_rpy(quat: np.ndarray) -> np.ndarray:
     """(3,) roll, pitch, yaw [rad] (ZYX convention) of a [w, x, y, z] quaternion."""
     w, x, y, z = quat.tolist() if isinstance(quat, np.ndarray) else (float(v) for v in quat)
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = math.asin(min(1.0, max(-1.0, 2 * (w * y - z * x))))
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return np.array([roll, pitch, yaw])
+    return np.array(rpy_from_quat(w, x, y, z))
 
 
 class Simulation:
@@ -106,13 +118,21 @@ class Simulation:
         self._foot_pos_adr = np.array([self._sensor[f"{leg}_foot_pos"][0] + i for leg in LEG_NAMES for i in range(3)])
         self._foot_vel_adr = np.array([self._sensor[f"{leg}_foot_vel"][0] + i for leg in LEG_NAMES for i in range(3)])
         self._touch_adr = np.array([self._sensor[f"{leg}_foot_touch"][0] for leg in LEG_NAMES])
+        # sensordata indices of SensorReading.packed, in its order: one gather per read.
+        span = [np.arange(a, a + 3) for a in (self._sensor["body_pos"][0],)]
+        span.append(np.arange(self._sensor["body_quat"][0], self._sensor["body_quat"][0] + 4))
+        span += [np.arange(self._sensor[n][0], self._sensor[n][0] + 3) for n in ("body_linvel", "body_gyro")]
+        span += [self._joint_pos_adr, self._joint_vel_adr, self._foot_pos_adr, self._foot_vel_adr, self._touch_adr]
+        self._packed_adr = np.concatenate(span)
+        if self._packed_adr.shape != (PACKED_SIZE,):  # pragma: no cover - fixed by the names above
+            raise ModelStructureError(f"sensor layout has {self._packed_adr.size} values; expected {PACKED_SIZE}")
+        self._warning_number = self.data.warning.number  # live view of MuJoCo's warning counters
         self._foot_sites = [self._id(mujoco.mjtObj.mjOBJ_SITE, f) for f in FOOT_FRAMES]
         self.diverged_reason: str | None = None
         self._stale = True
         # State at the last mj_forward of read(): while qpos and qvel still equal it, the next
         # step may reuse that forward pass's position and velocity stages (see step()).
-        self._qpos_at_forward: np.ndarray | None = None
-        self._qvel_at_forward: np.ndarray | None = None
+        self._state_at_forward: bytes | None = None
 
     def _id(self, objtype: mujoco.mjtObj, name: str) -> int:
         idx = mujoco.mj_name2id(self.model, objtype, name)
@@ -167,7 +187,7 @@ class Simulation:
         d.ctrl[self._act] = q_joints
         mujoco.mj_forward(self.model, d)
         self._stale = False
-        self._qpos_at_forward = None
+        self._state_at_forward = None
         self.diverged_reason = None
 
     def set_joint_targets(self, q_target: np.ndarray) -> None:
@@ -185,24 +205,25 @@ class Simulation:
             raise SimulationDivergedError(f"already diverged ({self.diverged_reason}); reset first", self.time)
         n = self.substeps if nstep is None else nstep
         d = self.data
-        if n >= 1 and self._qpos_at_forward is not None:
-            if np.array_equal(d.qpos, self._qpos_at_forward) and np.array_equal(d.qvel, self._qvel_at_forward):
+        if n >= 1 and self._state_at_forward is not None:
+            if d.qpos.tobytes() + d.qvel.tobytes() == self._state_at_forward:
                 # read() ran mj_forward at this very state, and the new controls only enter at the
                 # actuation stage: mj_step2 finishes the first step from there (bitwise the same
                 # as mj_step, without recomputing collisions and the velocity stage).
                 mujoco.mj_step2(self.model, d)
                 n -= 1
-            self._qpos_at_forward = None
+            self._state_at_forward = None
         if n > 0:
             mujoco.mj_step(self.model, d, nstep=n)
         self._stale = True
-        if self.data.warning.number[_DIVERGENCE_INDEX].any():
-            warning = self.data.warning
-            w = next(w for w in _DIVERGENCE_WARNINGS if warning[w].number > 0)
-            self.diverged_reason = f"MuJoCo {w.name} (first at index {warning[w].lastinfo})"
-        else:
-            if not (np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all()):
-                self.diverged_reason = "non-finite qpos or qvel"
+        counts = self._warning_number.tolist()
+        if any(counts[i] for i in _DIVERGENCE_INDEX):
+            w = next(w for w in _DIVERGENCE_WARNINGS if counts[w] > 0)
+            self.diverged_reason = f"MuJoCo {w.name} (first at index {d.warning[w].lastinfo})"
+        elif not math.isfinite(d.qpos @ d.qpos + d.qvel @ d.qvel):
+            # One product each: NaN and inf propagate. (A finite state whose squares overflow is far
+            # past MuJoCo's own 1e10 divergence bound.)
+            self.diverged_reason = "non-finite qpos or qvel"
         if self.diverged_reason is not None:
             raise SimulationDivergedError(self.diverged_reason, self.time)
 
@@ -213,27 +234,20 @@ class Simulation:
         state one physics step earlier; one ``mj_forward`` brings them up to date (once per
         read, about 5 % of a 10-substep control period).
         """
+        d = self.data
         if self._stale:
-            mujoco.mj_forward(self.model, self.data)
+            mujoco.mj_forward(self.model, d)
             self._stale = False
-            self._qpos_at_forward = self.data.qpos.copy()
-            self._qvel_at_forward = self.data.qvel.copy()
-        s = self.data.sensordata
-        a = self._sensor
-        quat = s[a["body_quat"][0] : a["body_quat"][0] + 4].copy()
+            self._state_at_forward = d.qpos.tobytes() + d.qvel.tobytes()
+        v = d.sensordata.take(self._packed_adr)
+        quat = v[3:7]
         quat /= math.sqrt(quat @ quat)
+        touch = v[61:65]
+        np.greater(touch, CONTACT_FORCE_THRESHOLD, out=touch, casting="unsafe")
         return SensorReading(
-            time=self.time,
-            body_pos=s[a["body_pos"][0] : a["body_pos"][0] + 3].copy(),
-            body_quat=quat,
-            body_linvel=s[a["body_linvel"][0] : a["body_linvel"][0] + 3].copy(),
-            body_angvel=s[a["body_gyro"][0] : a["body_gyro"][0] + 3].copy(),
-            q=s[self._joint_pos_adr],
-            dq=s[self._joint_vel_adr],
-            foot_pos=s[self._foot_pos_adr].reshape(4, 3),
-            foot_vel=s[self._foot_vel_adr].reshape(4, 3),
-            foot_contact=(s[self._touch_adr] > CONTACT_FORCE_THRESHOLD).astype(float),
-        )
+            self.time, v[0:3], quat, v[7:10], v[10:13], v[13:25], v[25:37],
+            v[37:49].reshape(4, 3), v[49:61].reshape(4, 3), touch, v,
+        )  # fmt: skip
 
     @property
     def trunk_id(self) -> int:

@@ -9,6 +9,7 @@ from conftest import FailingBackend
 from quadctl.controller import AdaptiveController, BaselineController
 from quadctl.errors import ActionError, ConfigError
 from quadctl.gait import GaitParams, GaitRanges
+from quadctl.ik import IKConfig
 
 
 def test_parameter_deltas_accumulate_and_clamp_to_ranges(robot):
@@ -87,7 +88,7 @@ def test_heading_hold_lengthens_the_outer_side(robot):
 
 
 def test_ik_failure_holds_last_good_targets(robot):
-    c = BaselineController(robot)
+    c = BaselineController(robot, ik_config=IKConfig(closed_form=False))  # every QP reaches the backend
     good = c.step(0.02).q_target
     c.ik.backend = FailingBackend()
     c.ik.reset()  # force a real solve from the nominal pose

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 
 import gymnasium as gym
@@ -216,7 +217,9 @@ def test_ik_failures_hold_targets_and_are_counted():
     env = AdaptiveGaitEnv(terrain_seeds=[1])
     env.reset(seed=0)
     targets = env.sim.data.ctrl.copy()
-    env.controller.ik.backend = FailingBackend()
+    ik = env.controller.ik
+    ik.config = dataclasses.replace(ik.config, closed_form=False)  # every QP reaches the backend
+    ik.backend = FailingBackend()
     env.controller.ik.reset()
     _, _, _, _, info = env.step(np.zeros(16))
     assert info["ik_failures"] == 1

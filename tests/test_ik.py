@@ -8,7 +8,7 @@ from conftest import FailingBackend
 
 from quadctl.analytic_ik import analytic_ik
 from quadctl.errors import ConfigError, IKInputError, UnknownNameError
-from quadctl.ik import IKConfig, OSQPBackend, WholeLegIK, build_qp
+from quadctl.ik import IKConfig, OSQPBackend, WholeLegIK, build_qp, closed_form_step
 from quadctl.kinematics import LegKinematics, forward_kinematics
 
 # Joint box of the walking workspace: feet below the hips, knee bent backwards.
@@ -171,16 +171,78 @@ def test_bad_start_configuration_raises(robot):
         ik.solve(target, q_current=np.full(12, np.nan))
 
 
-def test_a_failed_qp_is_never_applied(robot):
-    ik = WholeLegIK(robot)
+def _target_past_upper_limits(robot, dq=0.05):
+    """A start at the upper joint limits and a target that every joint would reach by moving
+    ``dq`` [rad] further up, so every bound of the first QP is active."""
+    q0 = robot.q_max.copy()
+    kin = LegKinematics(robot)
+    kin.update(q0)
+    blocks = kin.leg_jacobians()
+    target = kin.foot_positions().copy() + (blocks @ np.full((4, 3, 1), dq))[:, :, 0]
+    return q0, target
+
+
+@pytest.mark.parametrize("closed_form", [False, True])
+def test_a_failed_qp_is_never_applied(robot, closed_form):
+    ik = WholeLegIK(robot, IKConfig(closed_form=closed_form))
     ik.backend = FailingBackend("primal_infeasible")
-    q0 = robot.q_nominal()
-    target = forward_kinematics(robot, q0) + 0.01
+    if closed_form:
+        q0, target = _target_past_upper_limits(robot)  # only a QP with active bounds reaches the backend
+    else:
+        q0 = robot.q_nominal()
+        target = forward_kinematics(robot, q0) + 0.01
     res = ik.solve(target, q_current=q0)
     assert res.status == "qp_failed:primal_infeasible"
+    assert res.backend_solves == 1
     assert not res.converged
     np.testing.assert_array_equal(res.q, q0)
     assert np.isfinite(res.q).all()
+
+
+def test_closed_form_step_is_the_qp_solution_when_no_bound_is_active(robot):
+    rng = np.random.default_rng(17)
+    kin = LegKinematics(robot)
+    cfg = IKConfig()
+    backend = OSQPBackend(eps=1e-10)
+    n_inactive = 0
+    for _ in range(200):
+        q = rng.uniform(WALK_LO, WALK_HI)
+        kin.update(q)
+        errors = rng.normal(scale=0.02, size=12)
+        e2 = (errors.reshape(4, 3) ** 2).sum(axis=1)
+        x = closed_form_step(
+            kin.jacobian_columns(kin.foot_positions_flat()),
+            errors.tolist(),
+            e2.tolist(),
+            q.tolist(),
+            robot.q_min.tolist(),
+            robot.q_max.tolist(),
+            cfg,
+        )
+        pb = build_qp(kin.leg_jacobians(), errors, q, robot.q_min, robot.q_max, cfg)
+        unconstrained = np.linalg.solve(pb.dense_P(), -pb.g)
+        inactive = bool(np.all(unconstrained >= pb.lb) and np.all(unconstrained <= pb.ub))
+        assert (x is not None) == inactive
+        if x is None:
+            continue
+        n_inactive += 1
+        np.testing.assert_allclose(x, unconstrained, rtol=1e-9, atol=1e-12)
+        sol = backend.solve(pb)
+        assert sol.found
+        np.testing.assert_allclose(x, sol.x, atol=1e-6)
+    assert 50 <= n_inactive < 200  # both cases were exercised
+
+
+def test_active_bounds_go_to_the_backend_and_match_qp_only_solves(robot):
+    q0, target = _target_past_upper_limits(robot)
+    both = [WholeLegIK(robot, IKConfig(closed_form=c)) for c in (True, False)]
+    results = [ik.solve(target, q_current=q0) for ik in both]
+    assert results[0].backend_solves >= 1
+    assert results[1].backend_solves == results[1].iterations
+    for res in results:
+        assert _within_limits(robot, res.q)
+    np.testing.assert_allclose(results[0].q, results[1].q, atol=1e-5)
+    np.testing.assert_allclose(results[0].error_per_leg, results[1].error_per_leg, atol=1e-6)
 
 
 def test_build_qp_is_block_diagonal_convex_and_feasible(robot):

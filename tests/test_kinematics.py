@@ -61,3 +61,15 @@ def test_foot_positions_are_in_the_body_frame(robot):
     for k, leg in enumerate(robot.legs):
         np.testing.assert_allclose(p[k, :2], (leg.p_hip_in_body + leg.hip_offset)[:2], atol=1e-12)
         assert p[k, 2] < -0.15
+
+
+def test_list_accessors_equal_the_array_ones(robot):
+    rng = np.random.default_rng(21)
+    kin = LegKinematics(robot)
+    for _ in range(20):
+        kin.update(robot.random_configuration(rng))
+        p = kin.foot_positions_flat()
+        np.testing.assert_array_equal(p, kin.foot_positions().ravel())
+        columns = np.array(kin.jacobian_columns(p))  # (12, 3): column j of leg j // 3's block
+        blocks = kin.leg_jacobian_blocks()
+        np.testing.assert_allclose(columns.reshape(4, 3, 3).transpose(0, 2, 1), blocks, rtol=0, atol=1e-15)

@@ -52,7 +52,7 @@ from quadctl.controller import DEFAULT_RESIDUAL_SCALE, AdaptiveController
 from quadctl.errors import ActionError, ConfigError, SimulationDivergedError, UnknownNameError
 from quadctl.gait import PARAM_NAMES, GaitParams, GaitRanges, resolve_gait
 from quadctl.robot import Robot, load_robot
-from quadctl.sim import SensorReading, Simulation, quat_to_rpy
+from quadctl.sim import SensorReading, Simulation, rpy_from_quat
 from quadctl.terrain import DEFAULT_LEVEL, TerrainSpec, generate_terrain
 from quadctl.worlds import World, build_world, load_world, set_terrain
 
@@ -243,8 +243,9 @@ class QuadrupedWalkEnv(gym.Env):
         self.randomize_default = bool(randomize)
         self.render_mode = render_mode
         self._renderer: mujoco.Renderer | None = None
-        self._delta_scales = np.array([PARAM_DELTA_SCALES[n] for n in PARAM_NAMES])
+        self._delta_scale_list = [PARAM_DELTA_SCALES[n] for n in PARAM_NAMES]
         self._lo, self._hi = self.ranges.lows(), self.ranges.highs()
+        self._lo_list, self._hi_list = self._lo.tolist(), self._hi.tolist()
 
         n_act = 16 if self.adaptive else 12
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
@@ -260,8 +261,8 @@ class QuadrupedWalkEnv(gym.Env):
             self.reset(seed=seed)
 
     # ------------------------------------------------------------------ spaces and actions
-    def _split_action(self, action: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
-        """Validate, clip and scale an action into (parameter deltas, residuals (4, 3))."""
+    def _split_action(self, action: np.ndarray) -> tuple[list[float] | None, list[float]]:
+        """Validate, clip and scale an action into (parameter deltas (4,), residuals (12,), leg-major)."""
         try:
             a = np.asarray(action, dtype=float)
         except (TypeError, ValueError) as exc:
@@ -269,44 +270,44 @@ class QuadrupedWalkEnv(gym.Env):
         expected = self.action_space.shape
         if a.shape != expected and a.shape != (1, *expected):
             raise ActionError(f"action has shape {a.shape}; expected {expected}")
-        a = a.reshape(expected)
-        if not np.isfinite(a).all():
-            bad = np.flatnonzero(~np.isfinite(a)).tolist()
+        values = a.ravel().tolist()
+        # One sum on the hot path; only a non-finite sum (NaN, inf, or an overflow) gets the full check.
+        if not math.isfinite(sum(values)) and not np.isfinite(a).all():
+            bad = np.flatnonzero(~np.isfinite(a.ravel())).tolist()
             raise ActionError(f"action holds NaN or infinite values at indices {bad}")
-        a = np.minimum(np.maximum(a, -1.0), 1.0)
+        scale = self.residual_scale
+        clipped = [-1.0 if v < -1.0 else 1.0 if v > 1.0 else v for v in values]
         if self.adaptive:
-            return a[:4] * self._delta_scales, a[4:].reshape(4, 3) * self.residual_scale
-        return None, a.reshape(4, 3) * self.residual_scale
+            deltas = [v * s for v, s in zip(clipped[:4], self._delta_scale_list, strict=True)]
+            return deltas, [v * scale for v in clipped[4:]]
+        return None, [v * scale for v in clipped]
 
     # ------------------------------------------------------------------ observation
     def _observation(self, r: SensorReading) -> np.ndarray:
-        parts: list[np.ndarray]
         if self.observation_kind == "reference":
-            parts = [
-                r.body_pos,
-                r.body_quat,
-                r.body_linvel,
-                r.body_angvel,
-                r.q,
-                r.dq,
-                r.foot_pos.ravel(),
-                r.foot_vel.ravel(),
-                r.foot_contact,
+            if not self.adaptive:
+                return r.packed.copy()
+            obs = np.empty(69)
+            obs[:65] = r.packed
+            p = self.controller.params
+            values = (p.step_height, p.step_length, p.cycle_time, p.body_height)
+            obs[65:] = [
+                2.0 * (v - lo) / (hi - lo) - 1.0 for v, lo, hi in zip(values, self._lo_list, self._hi_list, strict=True)
             ]
-        else:
-            rot = self.sim.body_rotation()
-            ground = self.sim.terrain_height(r.body_pos[0], r.body_pos[1])
-            parts = [
-                np.array([r.body_pos[2] - ground]),
-                r.body_quat,
-                rot.T @ r.body_linvel,
-                r.body_angvel,
-                r.q,
-                r.dq,
-                ((r.foot_pos - r.body_pos) @ rot).ravel(),
-                (r.foot_vel @ rot).ravel(),
-                r.foot_contact,
-            ]
+            return obs
+        rot = self.sim.body_rotation()
+        ground = self.sim.terrain_height(r.body_pos[0], r.body_pos[1])
+        parts = [
+            np.array([r.body_pos[2] - ground]),
+            r.body_quat,
+            rot.T @ r.body_linvel,
+            r.body_angvel,
+            r.q,
+            r.dq,
+            ((r.foot_pos - r.body_pos) @ rot).ravel(),
+            (r.foot_vel @ rot).ravel(),
+            r.foot_contact,
+        ]
         if self.adaptive:
             params = self.controller.params.as_array()
             parts.append(2.0 * (params - self._lo) / (self._hi - self._lo) - 1.0)
@@ -314,18 +315,26 @@ class QuadrupedWalkEnv(gym.Env):
 
     # ------------------------------------------------------------------ reward
     def _get_rew(
-        self, r: SensorReading, rpy: np.ndarray, x_before: float, swing: np.ndarray, fell: bool = False
+        self, r: SensorReading, rpy: tuple[float, float, float], x_before: float, swing: np.ndarray, fell: bool = False
     ) -> tuple[float, dict[str, float]]:
-        """Reward and its terms (``info["reward/<term>"]``); they sum to the reward."""
+        """Reward and its terms (``info["reward/<term>"]``); they sum to the reward.
+
+        Args:
+            r: the reading at the end of the step.
+            rpy: body roll, pitch, yaw at the end of the step [rad].
+            x_before: body x at the start of the step [m].
+            swing: (4,) swing flags of the gait's last tick.
+            fell: the step ends the episode by a fall.
+        """
         w = self.weights
-        vx = (r.body_pos[0] - x_before) / self.dt_policy
+        vx = (float(r.body_pos[0]) - x_before) / self.dt_policy
         if w.forward_cap is not None:
             vx = min(vx, w.forward_cap)
-        roll, pitch, yaw = (math.degrees(v) for v in rpy.tolist())
+        roll, pitch, yaw = (math.degrees(v) for v in rpy)
         # A leg matches its phase when it is in contact exactly when it is in stance.
-        n_match = int(np.count_nonzero((r.foot_contact == 1.0) != swing))
+        n_match = sum((c == 1.0) != s for c, s in zip(r.foot_contact.tolist(), swing.tolist(), strict=True))
         terms = {
-            "reward/forward": w.forward * float(vx),
+            "reward/forward": w.forward * vx,
             "reward/lateral": w.lateral * abs(float(r.body_linvel[1])),
             "reward/contact": float(w.contact_match * n_match + w.contact_mismatch * (4 - n_match)),
             "reward/stability": w.stability * (roll * roll + pitch * pitch + yaw * yaw),
@@ -384,33 +393,32 @@ class QuadrupedWalkEnv(gym.Env):
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         deltas, residuals = self._split_action(action)
-        c = self.controller
+        c, sim = self.controller, self.sim
         c.apply_action(deltas, residuals)
         x_before = float(self._reading.body_pos[0])
-        swing = np.zeros(4, dtype=bool)
         try:
             for _ in range(self.control_ticks):
-                out = c.step(self.sim.dt_control, self.sim.body_rpy())
-                self._ik_failures += int(out.ik_failed)
-                swing = out.swing
-                self.sim.set_joint_targets(out.q_target)
-                self.sim.step()
+                out = c.step(sim.dt_control, sim.body_rpy())
+                self._ik_failures += out.ik_failed
+                sim.set_joint_targets(out.q_target)
+                sim.step()
         except SimulationDivergedError as exc:
             self._divergences += 1
             info = self._info(diverged=True, terms={})
             info["divergence_reason"] = exc.reason
             return self._last_obs.copy(), 0.0, True, False, info
         self._steps += 1
-        r = self.sim.read()
+        r = sim.read()
         self._reading = r
         obs = self._observation(r)
-        if not np.isfinite(obs).all():  # pragma: no cover - guarded by the divergence checks
+        # Non-finite, or so large that its square overflows: diverged either way.
+        if not math.isfinite(obs @ obs):  # pragma: no cover - guarded by the divergence checks
             self._divergences += 1
             return self._last_obs.copy(), 0.0, True, False, self._info(diverged=True, terms={})
         self._last_obs = obs
-        rpy = quat_to_rpy(r.body_quat)
-        terminated = bool(abs(rpy[0]) > _TILT_LIMIT or abs(rpy[1]) > _TILT_LIMIT)
-        reward, terms = self._get_rew(r, rpy, x_before, swing, fell=terminated)
+        rpy = rpy_from_quat(*r.body_quat.tolist())
+        terminated = abs(rpy[0]) > _TILT_LIMIT or abs(rpy[1]) > _TILT_LIMIT
+        reward, terms = self._get_rew(r, rpy, x_before, out.swing, fell=terminated)
         truncated = (not terminated) and self._steps >= self.max_episode_steps
         return obs.copy(), reward, terminated, truncated, self._info(diverged=False, terms=terms)
 
