@@ -16,9 +16,9 @@ Closed-form steps (``IKConfig.closed_form``, on by default): the QP separates in
 QPs with box bounds. Each leg's unconstrained minimiser ``(J_k^T J_k + lambda_k I)^-1 J_k^T e_k``
 is computed by a 3x3 Cholesky factorisation; when every component lies within its bounds, that is
 the QP's exact solution (the KKT conditions hold with zero multipliers) and the backend is not
-called. When any bound would be violated (about one QP in ten along a random-action rollout) the
-whole QP goes to the backend. Along a trot this is 2-3 times cheaper per tick than calling OSQP
-every iteration, and more exact (OSQP stops at ``osqp_eps``).
+called. When any bound would be violated (5 % of the QPs in ``benchmarks/bench.py``'s random-action
+rollout, none along the trot) the whole QP goes to the backend. Along the trot this is 2.3 times
+cheaper per tick than calling OSQP every iteration, and more exact (OSQP stops at ``osqp_eps``).
 
 An unreachable target ends at the closest configuration within the joint limits that the
 iterations find, with ``reached`` False for that leg; it never raises. A non-finite or misshaped

@@ -244,6 +244,18 @@ def test_terrain_pool_and_selection():
     assert seen == {11, 12, 13}
     env.reset(options={"terrain_seed": 99})
     assert env.current_terrain_seed == 99
+    with pytest.raises(ConfigError, match="terrain_seed"):
+        AdaptiveGaitEnv(model_path=paths.WORLD_FLAT_PATH).reset(options={"terrain_seed": 3})
+
+
+def test_a_requested_terrain_starts_the_same_whatever_the_pool():
+    starts = []
+    for pool in ([5], [5, 6, 7, 8]):
+        env = AdaptiveGaitEnv(terrain_seeds=pool, randomize=True)
+        env.reset(seed=42, options={"terrain_seed": 5})
+        starts.append(env.sim.data.qpos[:7].copy())
+    np.testing.assert_array_equal(starts[0], starts[1])
+    assert abs(starts[0][0]) > 1e-6  # the start was perturbed
 
 
 def test_rates_and_per_physics_step_mode():

@@ -285,6 +285,7 @@ class QuadrupedWalkEnv(gym.Env):
     # ------------------------------------------------------------------ observation
     def _observation(self, r: SensorReading) -> np.ndarray:
         if self.observation_kind == "reference":
+            # The reference layout's first 65 entries are SensorReading.packed, in the same order.
             if not self.adaptive:
                 return r.packed.copy()
             obs = np.empty(69)
@@ -349,14 +350,24 @@ class QuadrupedWalkEnv(gym.Env):
         options = options or {}
         randomize = bool(options.get("randomize", self.randomize_default))
         if self.terrain_seeds is not None:
-            tseed = int(
-                options.get("terrain_seed", self.terrain_seeds[int(self.np_random.integers(len(self.terrain_seeds)))])
-            )
+            if "terrain_seed" in options:
+                tseed = int(options["terrain_seed"])
+            else:
+                # Drawn only when no terrain is asked for, so that a requested terrain's start
+                # perturbation does not depend on the pool size.
+                tseed = self.terrain_seeds[int(self.np_random.integers(len(self.terrain_seeds)))]
             if tseed != self.current_terrain_seed:
                 hf = generate_terrain(TerrainSpec(seed=tseed, level=self.terrain_level))
                 set_terrain(self.sim.model, hf)
                 self.sim.heightfield = hf
             self.current_terrain_seed = tseed
+        elif "terrain_seed" in options:
+            raise ConfigError(
+                type(self).__name__,
+                "reset options['terrain_seed']",
+                options["terrain_seed"],
+                "none for an environment built on one world file (pass terrain_seeds to choose terrains)",
+            )
         x, y, yaw = 0.0, 0.0, 0.0
         if randomize:
             x, y = self.np_random.uniform(-0.2, 0.2, size=2)
