@@ -97,6 +97,8 @@ def test_commands_need_the_proprio_observation():
         CommandSampling(resample_seconds=-1.0)
     with pytest.raises(ConfigError, match="zero_probability"):
         CommandSampling(zero_probability=(0.1, 0.2))
+    with pytest.raises(ConfigError, match="stand_probability"):
+        CommandSampling(stand_probability=1.5)
 
 
 def test_command_schedule_draws_zero_components_with_their_probability():
@@ -108,6 +110,24 @@ def test_command_schedule_draws_zero_components_with_their_probability():
     schedule = CommandSchedule(sampling)
     schedule.reset(rng, {}, 0.0)
     assert not schedule.fixed
+
+
+def test_stand_probability_draws_the_zero_command_and_leaves_old_configs_unchanged():
+    standing = CommandSampling(zero_probability=(0.0, 0.0, 0.0), stand_probability=0.3)
+    rng = np.random.default_rng(1)
+    draws = np.array([tuple(standing.draw(rng)) for _ in range(4000)])
+    all_zero = np.all(draws == 0.0, axis=1)
+    assert 0.27 < np.mean(all_zero) < 0.33
+    assert np.all(np.all(draws[~all_zero] != 0.0, axis=1))
+    # stand_probability 0 draws no extra random number: the sequence is the one configurations
+    # written before the field existed (the shipped policies' env.json) were trained on.
+    sampling, rng, replay = CommandSampling(), np.random.default_rng(2), np.random.default_rng(2)
+    r = sampling.ranges
+    for _ in range(50):
+        u = replay.uniform((r.vx[0], r.vy[0], r.yaw_rate[0]), (r.vx[1], r.vy[1], r.yaw_rate[1]))
+        zero = replay.random(3) < np.array(sampling.zero_probability)
+        assert tuple(sampling.draw(rng)) == tuple(0.0 if z else float(v) for v, z in zip(u, zero))
+    assert CommandSampling.from_dict(standing.to_dict()) == standing
 
 
 def test_config_round_trip_keeps_commands_and_randomisation():

@@ -2,8 +2,9 @@
 
 :class:`CommandSampling` (``EnvConfig.commands``) holds the settings; :class:`CommandSchedule` one
 environment's command in force. As in MuJoCo Playground's joystick task, each component is drawn
-uniformly in its range and is zero with a probability of its own (so standing, pure turns and
-pure side steps are all trained), and the command is resampled within an episode after
+uniformly in its range and is zero with a probability of its own (so pure turns and pure side
+steps are all trained); with ``stand_probability`` the whole command is zero (standing still) that
+often, on top of the components' own zeros. The command is resampled within an episode after
 exponentially distributed intervals of simulated time. ``reset(options={"command": (vx, vy,
 yaw_rate)})`` fixes the command for the episode (no resampling); ``info["command"]`` reports the
 one in force.
@@ -28,6 +29,8 @@ class CommandSampling:
     Attributes:
         ranges: the command box (each component uniform in its range).
         zero_probability: per component (vx, vy, yaw rate), the chance it is exactly zero.
+        stand_probability: the chance that a draw is the zero command (stand still) as a whole;
+            0 draws no extra random number, so configurations without it replay unchanged.
         resample_seconds: mean interval between resamplings within an episode [s] (exponential);
             None: one command per episode.
     """
@@ -35,6 +38,7 @@ class CommandSampling:
     ranges: CommandRanges = field(default_factory=CommandRanges)
     zero_probability: tuple[float, float, float] = (0.15, 0.5, 0.4)
     resample_seconds: float | None = 5.0
+    stand_probability: float = 0.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.ranges, CommandRanges):
@@ -46,6 +50,11 @@ class CommandSampling:
             self,
             "zero_probability",
             tuple(require_float("CommandSampling", f"zero_probability[{i}]", v, 0.0, 1.0) for i, v in enumerate(z)),
+        )
+        object.__setattr__(
+            self,
+            "stand_probability",
+            require_float("CommandSampling", "stand_probability", self.stand_probability, 0.0, 1.0),
         )
         if self.resample_seconds is not None:
             object.__setattr__(
@@ -60,6 +69,7 @@ class CommandSampling:
             "ranges": {"vx": list(r.vx), "vy": list(r.vy), "yaw_rate": list(r.yaw_rate)},
             "zero_probability": list(self.zero_probability),
             "resample_seconds": self.resample_seconds,
+            "stand_probability": self.stand_probability,
         }
 
     @classmethod
@@ -68,7 +78,9 @@ class CommandSampling:
 
         if not isinstance(data, dict):
             raise ConfigError("EnvConfig", "commands", data, "a mapping of CommandSampling fields")
-        reject_unknown_fields("CommandSampling", ("ranges", "zero_probability", "resample_seconds"), data)
+        reject_unknown_fields(
+            "CommandSampling", ("ranges", "zero_probability", "resample_seconds", "stand_probability"), data
+        )
         values = dict(data)
         if "ranges" in values:
             ranges = values["ranges"]
@@ -81,7 +93,10 @@ class CommandSampling:
         return cls(**values)
 
     def draw(self, rng: np.random.Generator) -> BodyCommand:
-        """A random command: each component uniform in its range, zero with its probability."""
+        """A random command: the zero command with ``stand_probability``, otherwise each component
+        uniform in its range and zero with its own probability."""
+        if self.stand_probability > 0.0 and rng.random() < self.stand_probability:
+            return BodyCommand(0.0, 0.0, 0.0)
         lows = (self.ranges.vx[0], self.ranges.vy[0], self.ranges.yaw_rate[0])
         highs = (self.ranges.vx[1], self.ranges.vy[1], self.ranges.yaw_rate[1])
         u = rng.uniform(lows, highs)

@@ -1,7 +1,9 @@
 # The command policy (policies/command_walk/, quadctl/CommandWalk-v0): the adaptive-gait action
 # over the command-following gait, the robot-measurable "proprio" observation with the command
 # (44-D), the "tracking" reward. Commands over the whole box (vx -0.5..1.2 m/s, vy +-0.4 m/s,
-# yaw rate +-1.5 rad/s), zero components with probabilities 0.15 / 0.5 / 0.4, resampled at
+# yaw rate +-1.5 rad/s), zero components with probabilities 0.15 / 0.5 / 0.4, the whole command
+# zero (stand still) with probability 0.15 on top (without it an all-zero command was 3 % of the
+# draws and the policy drifted and fell when told to stand on rough ground), resampled at
 # exponential intervals of 5 s mean. Smooth bumps at the middle level (3) on 50 training
 # terrains of 30 m x 20 m around the start; the evaluation (training/evaluate_commands.py) uses
 # flat ground and held-out test terrains of the same kind and level. The batched environment,
@@ -25,6 +27,7 @@ env:
     ranges: {vx: [-0.5, 1.2], vy: [-0.4, 0.4], yaw_rate: [-1.5, 1.5]}
     zero_probability: [0.15, 0.5, 0.4]
     resample_seconds: 5.0
+    stand_probability: 0.15
 total_timesteps: 8000000
 seed: 0
 n_envs: 128
