@@ -167,11 +167,17 @@ def test_config_validation_and_presets():
         TrainConfig(n_steps=100, n_envs=3, batch_size=64)
     with pytest.raises(ConfigError, match=r"learning_rte.*one of"):
         TrainConfig.from_dict({"learning_rte": 1e-3})
-    assert {"adaptive", "adaptive_batched", "curriculum", "obs_study", "quick"} <= set(preset_names())
+    assert {"adaptive", "adaptive_batched", "command", "curriculum", "deployable", "go1", "obs_study", "quick"} <= set(
+        preset_names()
+    )
     with pytest.raises(UnknownNameError, match=re.escape(", ".join(preset_names()))):  # every preset listed
         load_config("nonexistent")
     assert load_config("quick").total_timesteps <= 50_000
     assert load_config("adaptive").env.action == "adaptive"
+    for name in preset_names():  # every preset is a valid configuration
+        assert isinstance(load_config(name), TrainConfig)
+    go1 = load_config("go1")
+    assert go1.env.robot == "go1" and go1.env.terrain.x_max == 40.0
 
 
 SHIPPED = REPO_ROOT / "policies" / "adaptive_gait"
@@ -301,3 +307,16 @@ def test_a_configuration_path_that_is_a_directory_or_missing_is_named(tmp_path):
         load_config("runs/nope/config.yaml")
     with pytest.raises(CheckpointError, match=r"nope: no such run or policy directory"):
         read_run_config(tmp_path / "nope")
+
+
+def test_evaluate_baseline_walks_the_policys_robot_and_course():
+    from quadctl.envs.config import EnvConfig
+
+    evaluate = _script("evaluate")
+    go1 = evaluate.baseline_env(None, load_config("go1").env)
+    assert go1.robot == "go1" and go1.gait is None
+    assert (go1.terrain.kind, go1.terrain.x_max, go1.terrain.half_width) == ("bumps", 40.0, 2.0)
+    assert evaluate.baseline_env(None, None) == EnvConfig()
+    # The reference comparison's baseline is unchanged: the adaptive policy's course is the default one.
+    adaptive = evaluate.baseline_env(None, load_config("adaptive").env)
+    assert adaptive.for_trials(17.0, seeds=(20_000,)) == EnvConfig().for_trials(17.0, seeds=(20_000,))

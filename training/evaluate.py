@@ -11,8 +11,13 @@ Rows: baseline on flat ground, baseline on rough terrain, the adaptive policy on
 on flat ground, and the residual-only policy on rough terrain. Rough trials use test terrain
 seeds (quadctl.splits: 20000 and up, never trained on or used to choose anything) at ``--level``;
 every row uses the same seeds and the same perturbed starts (reset seeds 1000 + i). Each policy
-runs in the environment stored with it (its config.yaml), on these terrains. Distances and speeds
-are measured in simulated time along the start heading.
+runs in the environment stored with it (its config.yaml), on these terrains; the baseline walks
+the main policy's robot on the same course (its terrain kind and extent), e.g. Go1's:
+
+    python training/evaluate.py --model policies/go1_adaptive --residual-model none \
+        --gait gaits/search/go1/bumps_L4.yaml --json runs/evaluation_go1.json
+
+Distances and speeds are measured in simulated time along the start heading.
 
 ``--bag DIR`` records the first trial of every row (the first terrain seed, reset seed 1000: the
 same start in every row) as a ROS 2 bag (MCAP; quadctl.ros2.TrialBags), one per row, named after
@@ -36,7 +41,7 @@ from quadctl.envs.config import EnvConfig
 from quadctl.envs.walk import QuadrupedWalkEnv
 from quadctl.evaluation import Policy, RowSummary, TrialResult, evaluate_row, plot_traces, trial_specs, write_video
 from quadctl.fileio import write_json_atomic
-from quadctl.gait import load_gait
+from quadctl.gait import GaitParams, load_gait
 from quadctl.parallel import make_executor
 from quadctl.splits import SPLITS, check_split
 from quadctl.terrain import DEFAULT_LEVEL, LEVEL_RANGE
@@ -52,6 +57,17 @@ def bag_name(index: int, controller: str, terrain: str) -> str:
     """The bag of row ``index`` (its position in the table): ``2_adaptive_rl_rough_l4_held_out``."""
     slug = re.sub(r"[^a-z0-9]+", "_", f"{controller} {terrain}".lower()).strip("_")
     return f"{index}_{slug}"
+
+
+def baseline_env(gait: GaitParams | None, policy_env: EnvConfig | None) -> EnvConfig:
+    """The baseline rows' environment: ``gait`` (the robot's default gait when None) on the policy's
+    robot and course (its terrain kind and extent), or quadctl's own robot on the default course
+    without a policy."""
+    if policy_env is None:
+        return EnvConfig(gait=gait)
+    t = policy_env.terrain
+    course = {f"terrain_{k}": getattr(t, k) for k in ("kind", "x_min", "x_max", "half_width", "resolution", "pad")}
+    return EnvConfig(robot=policy_env.robot, gait=gait).replace(**course)
 
 
 @command
@@ -125,7 +141,16 @@ def main(argv: list[str] | None = None) -> int:
         return config.for_trials(args.seconds, world="flat")
 
     print(f"{args.trials} trials x {args.seconds:g} s simulated per row")
-    baseline = EnvConfig(gait=load_gait(args.gait) if args.gait is not None else None)
+    # Refused pickles, unverified or missing policy files: CheckpointErrors, one line each.
+    trained_main = None
+    if args.model is not None:
+        trained_main = load_policy(args.model, normalize_path=args.normalize, trust=args.trust_pickle)
+    trained_residual = None if args.residual_model is None else load_policy(args.residual_model)
+    robots = {t.env.robot for t in (trained_main, trained_residual) if t is not None}
+    if len(robots) > 1:
+        p.error(f"--model and --residual-model are for different robots ({', '.join(sorted(robots))}): give one robot")
+    policy = trained_main if trained_main is not None else trained_residual
+    baseline = baseline_env(load_gait(args.gait) if args.gait is not None else None, policy and policy.env)
     # (row label, terrain label, environment, policy or None, its files or None, trial specs), in
     # table order; None: the baseline. The policy runs rows here, its files in a row job.
     plan: list[tuple[str, str, EnvConfig, Policy | None, dict | None, list]] = [
@@ -133,12 +158,6 @@ def main(argv: list[str] | None = None) -> int:
         ("Baseline", rough_label, rough(baseline), None, None, rough_specs),
     ]
     video_row = None
-
-    # Refused pickles, unverified or missing policy files: CheckpointErrors, one line each.
-    trained_main = None
-    if args.model is not None:
-        trained_main = load_policy(args.model, normalize_path=args.normalize, trust=args.trust_pickle)
-    trained_residual = None if args.residual_model is None else load_policy(args.residual_model)
     if trained_main is not None:
         trained = trained_main
         files = policy_files(trained.data)

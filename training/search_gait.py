@@ -3,12 +3,18 @@
     python training/search_gait.py                        # every kind, levels 1-5
     python training/search_gait.py --kinds stairs_up --levels 3
     python training/search_gait.py --ray                  # the candidates' rows as Ray tasks
+    python training/search_gait.py --robot go1 --kinds bumps --levels 4   # another robot
 
 For each kind and level, quadctl.gait_search searches the four gait parameters of the baseline
 controller in MuJoCo on training terrain seeds and picks by the checkpoint rule (fewest falls, then
 the largest mean distance). Writes ``gaits/search/<kind>_L<level>.yaml`` (the chosen gait, with
 the search's figures in its ``source``) and ``runs/gait_search/<kind>_L<level>.json`` (every
 evaluated row). ``training/evaluate_suite.py`` walks the chosen gaits on the test terrains.
+
+``--robot NAME`` searches a built-in robot's gait (within its own ranges,
+``GaitRanges.for_robot``; terrain levels are relative to its hip height) and writes into
+``gaits/search/<robot>/`` and ``runs/gait_search/<robot>/``; ``training/evaluate.py --gait`` walks
+it beside that robot's policy.
 """
 
 from __future__ import annotations
@@ -20,9 +26,11 @@ from pathlib import Path
 from quadctl.cli import ArgumentParser, command, nonnegative_int
 from quadctl.envs.config import EnvConfig
 from quadctl.fileio import write_json_atomic
-from quadctl.gait import save_gait
+from quadctl.gait import GaitRanges, save_gait
 from quadctl.gait_search import SearchConfig, search_gait
 from quadctl.parallel import make_executor
+from quadctl.robot import load_robot
+from quadctl.robots import BUILTIN_SPECS
 from quadctl.splits import split_seeds
 from quadctl.suite import SUITE_LEVELS, suite_terrain
 from quadctl.terrain import KINDS, LEVEL_RANGE
@@ -42,24 +50,40 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--levels", nargs="+", type=int, choices=LEVEL_RANGE, default=list(SUITE_LEVELS), help="levels to search"
     )
-    p.add_argument("--out", type=Path, default=GAIT_DIR, help="directory of the chosen gait files")
-    p.add_argument("--json-dir", type=Path, default=Path("runs/gait_search"), help="directory of the search records")
+    p.add_argument(
+        "--robot", choices=sorted(BUILTIN_SPECS), default="quadctl", help="the built-in robot whose gait is searched"
+    )
+    p.add_argument(
+        "--out", type=Path, help="directory of the chosen gait files (default gaits/search, or gaits/search/<robot>)"
+    )
+    p.add_argument(
+        "--json-dir",
+        type=Path,
+        help="directory of the search records (default runs/gait_search, or runs/gait_search/<robot>)",
+    )
     p.add_argument("--seed", type=nonnegative_int, default=0, help="seed of the search's sampling")
     p.add_argument(
         "--ray", nargs="?", const="local", metavar="ADDRESS", help="run the rows as Ray tasks (local or at ADDRESS)"
     )
     args = p.parse_args(argv)
+    own = args.robot == "quadctl"
+    out = args.out if args.out is not None else GAIT_DIR if own else GAIT_DIR / args.robot
+    json_dir = args.json_dir if args.json_dir is not None else Path("runs/gait_search")
+    if args.json_dir is None and not own:
+        json_dir = json_dir / args.robot
+    robot = load_robot(args.robot)
     executor = make_executor(args.ray)
     config = SearchConfig(seed=args.seed)
     for kind in args.kinds:
         for level in args.levels:
             t0 = time.perf_counter()
-            base = EnvConfig(terrain=suite_terrain(kind, level, split_seeds("train", 1)))
-            result = search_gait(base, executor, config)
+            base = EnvConfig(robot=args.robot, terrain=suite_terrain(kind, level, split_seeds("train", 1)))
+            result = search_gait(base, executor, config, ranges=GaitRanges.for_robot(robot))
             wall = time.perf_counter() - t0
             row = result.best_row
             source = {
                 "tool": "training/search_gait.py",
+                "robot": args.robot,
                 "kind": kind,
                 "level": level,
                 "rule": "fewest falls, then largest mean distance (training terrains)",
@@ -69,9 +93,10 @@ def main(argv: list[str] | None = None) -> int:
                 "search_sim_seconds": result.sim_seconds,
                 "rows": len(result.rows),
             }
-            path = save_gait(gait_path(kind, level, args.out), f"search_{kind}_L{level}", result.best, source)
+            name = f"search_{kind}_L{level}" if own else f"search_{args.robot}_{kind}_L{level}"
+            path = save_gait(gait_path(kind, level, out), name, result.best, source)
             write_json_atomic(
-                args.json_dir / f"{kind}_L{level}.json",
+                json_dir / f"{kind}_L{level}.json",
                 {"config": vars(config), "source": source, "best": result.best.to_dict(), "rows": result.rows},
             )
             print(
