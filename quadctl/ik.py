@@ -343,7 +343,8 @@ def _check_array(name: str, value: object, shape: tuple[int, ...]) -> tuple[np.n
 
 
 def _squared_leg_errors(errors: list[float]) -> list[float]:
-    return [errors[i] * errors[i] + errors[i + 1] * errors[i + 1] + errors[i + 2] * errors[i + 2] for i in (0, 3, 6, 9)]
+    e0, e1, e2, e3, e4, e5, e6, e7, e8, e9, e10, e11 = errors
+    return [e0 * e0 + e1 * e1 + e2 * e2, e3 * e3 + e4 * e4 + e5 * e5, e6 * e6 + e7 * e7 + e8 * e8, e9 * e9 + e10 * e10 + e11 * e11]
 
 
 def closed_form_step(
@@ -406,6 +407,71 @@ def closed_form_step(
     return x
 
 
+def _closed_form_step_at(
+    kin: LegKinematics,
+    p: list[float],
+    errors: list[float],
+    e2_leg: list[float],
+    q: list[float],
+    q_min: list[float],
+    q_max: list[float],
+    config: IKConfig,
+) -> list[float] | None:
+    """:func:`closed_form_step` with the Jacobian columns of ``kin`` (at foot positions ``p``)
+    formed inline: the same operations in the same order, so bitwise the same step, without the
+    12 intermediate column tuples (this runs on every Gauss-Newton iteration of every tick)."""
+    v0, v1, v2, w0, w1, w2 = kin._pin_jacobians.tolist()
+    index = kin._column_index
+    damping, error_damping, step = config.damping, config.error_damping, config.step_limit
+    x: list[float] = []
+    for k in range(4):
+        i = 3 * k
+        px, py, pz = p[i], p[i + 1], p[i + 2]
+        ja, jb, jc = index[i], index[i + 1], index[i + 2]
+        wx, wy, wz = w0[ja], w1[ja], w2[ja]
+        a0, a1, a2 = v0[ja] + (wy * pz - wz * py), v1[ja] + (wz * px - wx * pz), v2[ja] + (wx * py - wy * px)
+        wx, wy, wz = w0[jb], w1[jb], w2[jb]
+        b0, b1, b2 = v0[jb] + (wy * pz - wz * py), v1[jb] + (wz * px - wx * pz), v2[jb] + (wx * py - wy * px)
+        wx, wy, wz = w0[jc], w1[jc], w2[jc]
+        c0, c1, c2 = v0[jc] + (wy * pz - wz * py), v1[jc] + (wz * px - wx * pz), v2[jc] + (wx * py - wy * px)
+        ex, ey, ez = errors[i], errors[i + 1], errors[i + 2]
+        lam = damping + error_damping * e2_leg[k]
+        p00 = a0 * a0 + a1 * a1 + a2 * a2 + lam
+        if not p00 > 0.0:
+            return None
+        l00 = sqrt(p00)
+        l10 = (a0 * b0 + a1 * b1 + a2 * b2) / l00
+        l20 = (a0 * c0 + a1 * c1 + a2 * c2) / l00
+        d11 = b0 * b0 + b1 * b1 + b2 * b2 + lam - l10 * l10
+        if not d11 > 0.0:
+            return None
+        l11 = sqrt(d11)
+        l21 = (b0 * c0 + b1 * c1 + b2 * c2 - l20 * l10) / l11
+        d22 = c0 * c0 + c1 * c1 + c2 * c2 + lam - l20 * l20 - l21 * l21
+        if not d22 > 0.0:
+            return None
+        l22 = sqrt(d22)
+        y0 = (a0 * ex + a1 * ey + a2 * ez) / l00
+        y1 = (b0 * ex + b1 * ey + b2 * ez - l10 * y0) / l11
+        y2 = (c0 * ex + c1 * ey + c2 * ez - l20 * y0 - l21 * y1) / l22
+        x2 = y2 / l22
+        x1 = (y1 - l21 * x2) / l11
+        x0 = (y0 - l10 * x1 - l20 * x2) / l00
+        # The bounds of build_qp: max(q_min - q, -step) <= x <= min(q_max - q, step).
+        q0, q1, q2 = q[i], q[i + 1], q[i + 2]
+        if not (
+            -step <= x0 <= step
+            and -step <= x1 <= step
+            and -step <= x2 <= step
+            and q_min[i] - q0 <= x0 <= q_max[i] - q0
+            and q_min[i + 1] - q1 <= x1 <= q_max[i + 1] - q1
+            and q_min[i + 2] - q2 <= x2 <= q_max[i + 2] - q2
+        ):
+            return None
+        x += (x0, x1, x2)
+    return x
+
+
 class GaussNewtonResult(NamedTuple):
     """End state of :func:`gauss_newton`: the configuration (12,) [rad], the squared foot error
     per leg (4,) [m^2], the status, and the iterations and backend solves counted so far."""
@@ -450,7 +516,7 @@ def gauss_newton(
             break
         x = None
         if cfg.closed_form:
-            x = closed_form_step(kin.jacobian_columns(p), errors, e2, q, q_min, q_max, cfg)
+            x = _closed_form_step_at(kin, p, errors, e2, q, q_min, q_max, cfg)
         if x is None:
             problem = build_qp(
                 kin.leg_jacobian_blocks(), np.array(errors), q_arr, q_min_arr, q_max_arr, cfg, np.array(e2)
@@ -474,7 +540,9 @@ def gauss_newton(
         if max(e2) <= tol2:
             status = "converged"
             break
-        improvement = max([sqrt(a) - sqrt(b) for a, b in zip(e2_prev, e2, strict=True)])
+        a0, a1, a2, a3 = e2_prev
+        b0, b1, b2, b3 = e2
+        improvement = max(sqrt(a0) - sqrt(b0), sqrt(a1) - sqrt(b1), sqrt(a2) - sqrt(b2), sqrt(a3) - sqrt(b3))
         if max(map(abs, x)) < cfg.min_step or improvement < cfg.min_improvement:
             status = "stationary"
             break

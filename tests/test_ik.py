@@ -324,3 +324,32 @@ def test_config_validation():
         IKConfig(max_iterations=0)
     with pytest.raises(UnknownNameError, match="QP solver 'nope'"):
         IKConfig(solver="nope")
+
+
+@pytest.mark.parametrize("robot_name", ["quadctl", "go1"])
+def test_inline_closed_form_step_is_bitwise_the_closed_form_step(robot_name):
+    """The Gauss-Newton loop forms the Jacobian columns inside its closed-form step: on random
+    configurations (go1's Pinocchio joint order differs from role order) and errors, some beyond
+    the bounds, the same step to the last bit, and None exactly where closed_form_step gives None."""
+    from quadctl.ik import _closed_form_step_at, _squared_leg_errors
+    from quadctl.robot import load_robot
+
+    robot = load_robot(robot_name)
+    rng = np.random.default_rng(5)
+    kin, cfg = LegKinematics(robot), IKConfig()
+    q_min, q_max = robot.q_min.tolist(), robot.q_max.tolist()
+    n_none = 0
+    for _ in range(300):
+        q = rng.uniform(robot.q_min, robot.q_max)
+        kin.update(q)
+        p = kin.foot_positions_flat()
+        errors = rng.normal(0.0, 10.0 ** rng.uniform(-4, -0.5), 12).tolist()
+        e2 = _squared_leg_errors(errors)
+        assert e2 == [sum(v * v for v in errors[i : i + 3]) for i in (0, 3, 6, 9)]
+        ref = closed_form_step(kin.jacobian_columns(p), errors, e2, q.tolist(), q_min, q_max, cfg)
+        got = _closed_form_step_at(kin, p, errors, e2, q.tolist(), q_min, q_max, cfg)
+        assert (got is None) == (ref is None)
+        n_none += ref is None
+        if ref is not None:
+            assert np.array_equal(np.array(got), np.array(ref))
+    assert 20 < n_none < 280
