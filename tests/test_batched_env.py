@@ -127,7 +127,8 @@ def test_members_follow_commands_randomisation_and_pushes_as_single_environments
         terrain=TerrainConfig(world=None, level=2, seeds=(3, 4)),
         observation="proprio",
         reward="tracking",
-        commands=CommandSampling(resample_seconds=0.3),
+        reward_weights={"stand_still": -0.5},
+        commands=CommandSampling(resample_seconds=0.3, stand_probability=0.4),
         randomization=Randomization(
             friction=(0.5, 1.2),
             link_mass=(0.9, 1.1),

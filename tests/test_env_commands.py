@@ -290,3 +290,20 @@ def test_figure_eight_leaves_the_origin_along_x_and_the_follower_steers_back_to_
     vx, vy, _wz = follower.command(np.array([0.05, -0.2]), 0.0)
     assert vy > 0.1
     assert follower.cross_track(np.array([0.05, -0.2])) == pytest.approx(0.2, abs=0.01)
+
+
+def test_stand_still_penalises_the_joints_distance_from_the_standing_pose_under_the_zero_command():
+    env = make_env(SMALL.replace(reward_weights={"stand_still": -0.5}))
+    rng = np.random.default_rng(3)
+    seen = {}
+    for command in ((0.0, 0.0, 0.0), (0.3, 0.0, 0.0), (0.0, 0.0, 0.5)):
+        env.reset(seed=1, options={"command": command})
+        for _ in range(20):
+            _, reward, _, _, info = env.step(rng.uniform(-1, 1, 16))
+            q = env.unwrapped.sim.read().q
+            expected = -0.5 * float(np.abs(q - env.unwrapped.robot.q_standing).sum()) if not any(command) else 0.0
+            assert info["reward/stand_still"] == pytest.approx(expected, rel=1e-12, abs=0.0)
+            assert reward == pytest.approx(sum(v for k, v in info.items() if k.startswith("reward/")), rel=1e-12)
+        seen[command] = info["reward/stand_still"]
+    assert seen[(0.0, 0.0, 0.0)] < -0.01  # random actions move the joints off the standing pose
+    env.close()

@@ -5,7 +5,9 @@ Each term is logged as ``info["reward/<term>"]``; the reward is their sum (see
 terms (forward speed, lateral speed, contact-phase match, attitude, alive, fall), and, in an
 environment with velocity commands, the tracking terms of MuJoCo Playground's joystick task
 (:func:`tracking_terms`: exp(-error^2 / sigma) for the body-frame velocity and the yaw rate,
-penalties on vertical speed, roll and pitch rates and tilt) with the contact, alive and fall terms.
+penalties on vertical speed, roll and pitch rates and tilt, and legged_gym's and Playground's
+stand-still penalty on the joints' distance from the standing pose while the command is zero) with
+the contact, alive and fall terms.
 """
 
 from __future__ import annotations
@@ -40,6 +42,9 @@ class RewardWeights:
         ang_vel_xy: per (rad/s)^2 of roll and pitch rates (negative; command envs).
         orientation: per unit of |gravity_xy|^2 in the body frame, sin^2 of the tilt (negative;
             command envs).
+        stand_still: per rad of sum_j |q_j - q_standing,j| while the command in force is the zero
+            command (negative; command envs). The velocity terms barely see a slow creep (5 cm in
+            10 s is 0.005 m/s); this asks a robot told to stand to hold its standing pose.
     """
 
     forward: float = 2000.0
@@ -56,6 +61,7 @@ class RewardWeights:
     lin_vel_z: float = 0.0
     ang_vel_xy: float = 0.0
     orientation: float = 0.0
+    stand_still: float = 0.0
 
     def __post_init__(self) -> None:
         if not (
@@ -78,6 +84,7 @@ class RewardWeights:
             "lin_vel_z",
             "ang_vel_xy",
             "orientation",
+            "stand_still",
         ):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)):
@@ -135,6 +142,8 @@ def tracking_terms(
     gravity_body: np.ndarray,
     n_match: np.ndarray,
     fell: np.ndarray,
+    q: np.ndarray,
+    q_standing: np.ndarray,
 ) -> dict[str, np.ndarray]:
     """The tracking family's terms for n environments, (n,) arrays, in the order they are summed.
 
@@ -145,6 +154,7 @@ def tracking_terms(
         gravity_body: (n, 3) unit gravity direction in the body frame.
         n_match: (n,) legs whose contact matches their gait phase.
         fell: (n,) the step ends the episode by a fall.
+        q: (n, 12) joint positions [rad]. q_standing: (12,) the robot's standing pose [rad].
     """
     ex = command[:, 0] - velocity_body[:, 0]
     ey = command[:, 1] - velocity_body[:, 1]
@@ -158,6 +168,8 @@ def tracking_terms(
         "reward/ang_vel_xy": w.ang_vel_xy * (gyro[:, 0] * gyro[:, 0] + gyro[:, 1] * gyro[:, 1]),
         "reward/orientation": w.orientation
         * (gravity_body[:, 0] * gravity_body[:, 0] + gravity_body[:, 1] * gravity_body[:, 1]),
+        "reward/stand_still": w.stand_still
+        * np.where((command == 0.0).all(axis=1), np.abs(q - q_standing).sum(axis=1), 0.0),
         "reward/contact": (w.contact_match * n_match + w.contact_mismatch * (4 - n_match)).astype(float),
         "reward/alive": np.full(len(n_match), float(w.alive)),
         "reward/fall": np.where(fell, float(w.fall), 0.0),

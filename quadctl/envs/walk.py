@@ -391,6 +391,8 @@ class QuadrupedWalkEnv(gym.Env):
                 core[:, 0:3],
                 np.array([n_match]),
                 np.array([fell]),
+                r.q[None],
+                self.robot.q_standing,
             )
             total = np.zeros(1)
             for t in arrays.values():
