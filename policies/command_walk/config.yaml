@@ -43,9 +43,10 @@ env:
     - 0.5
     - 0.4
     resample_seconds: 5.0
+    stand_probability: 0.15
   randomization: null
 total_timesteps: 8000000
-seed: 0
+seed: 1
 n_envs: 128
 vec_env: batched
 threads: null
