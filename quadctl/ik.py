@@ -344,7 +344,12 @@ def _check_array(name: str, value: object, shape: tuple[int, ...]) -> tuple[np.n
 
 def _squared_leg_errors(errors: list[float]) -> list[float]:
     e0, e1, e2, e3, e4, e5, e6, e7, e8, e9, e10, e11 = errors
-    return [e0 * e0 + e1 * e1 + e2 * e2, e3 * e3 + e4 * e4 + e5 * e5, e6 * e6 + e7 * e7 + e8 * e8, e9 * e9 + e10 * e10 + e11 * e11]
+    return [
+        e0 * e0 + e1 * e1 + e2 * e2,
+        e3 * e3 + e4 * e4 + e5 * e5,
+        e6 * e6 + e7 * e7 + e8 * e8,
+        e9 * e9 + e10 * e10 + e11 * e11,
+    ]
 
 
 def closed_form_step(

@@ -126,7 +126,7 @@ def test_stand_probability_draws_the_zero_command_and_leaves_old_configs_unchang
     for _ in range(50):
         u = replay.uniform((r.vx[0], r.vy[0], r.yaw_rate[0]), (r.vx[1], r.vy[1], r.yaw_rate[1]))
         zero = replay.random(3) < np.array(sampling.zero_probability)
-        assert tuple(sampling.draw(rng)) == tuple(0.0 if z else float(v) for v, z in zip(u, zero))
+        assert tuple(sampling.draw(rng)) == tuple(0.0 if z else float(v) for v, z in zip(u, zero, strict=True))
     assert CommandSampling.from_dict(standing.to_dict()) == standing
 
 

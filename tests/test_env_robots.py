@@ -62,6 +62,24 @@ def test_go1_environment_walks_on_terrain_scaled_to_its_hip_height():
     env.close()
 
 
+@pytest.mark.parametrize("world", ["flat", "train"])
+def test_named_worlds_are_built_for_another_robot(world):
+    """quadctl's world files include its own robot.xml: for Go1 an environment on a named world
+    gets it built for Go1 (flat ground, or the training terrain at Go1's scale)."""
+    _go1()
+    env = make_env(EnvConfig(robot="go1").for_trials(1.0, world=world))
+    env.reset(seed=0)
+    heights = env.sim.heightfield
+    if world == "flat":
+        assert heights is None or float(np.ptp(heights.heights)) == 0.0
+    else:
+        assert heights is not None and float(np.ptp(heights.heights)) > 0.0
+    for _ in range(20):
+        _, _, terminated, _, _ = env.step(np.zeros(16))
+        assert not terminated
+    env.close()
+
+
 def test_robot_by_keyword_and_a_mismatched_robot_are_handled(robot):
     _go1()
     env = QuadrupedWalkEnv(robot="go1", terrain_seeds=[0], episode_seconds=1.0)

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from conftest import load_script
+
 from quadctl.envs.config import EnvConfig
 from quadctl.evaluation import selection_key
 from quadctl.gait import PARAM_NAMES, GaitRanges, load_gait
@@ -56,8 +56,12 @@ def test_search_gait_script_writes_the_robots_own_files(tmp_path, monkeypatch):
     script = load_script("training/search_gait.py")
     monkeypatch.setattr(script, "SearchConfig", lambda seed: SearchConfig(**{**vars(TINY), "seed": seed}))
     out, records = tmp_path / "gaits", tmp_path / "records"
-    assert script.main(["--robot", "go1", "--kinds", "bumps", "--levels", "3", "--json-dir", str(records),
-                        "--out", str(out)]) == 0
+    assert (
+        script.main(
+            ["--robot", "go1", "--kinds", "bumps", "--levels", "3", "--json-dir", str(records), "--out", str(out)]
+        )
+        == 0
+    )
     gait = load_gait(out / "bumps_L3.yaml")
     go1 = GaitRanges.for_robot(load_robot("go1"))
     assert go1.body_height.min <= gait.body_height <= go1.body_height.max

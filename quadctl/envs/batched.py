@@ -382,7 +382,15 @@ class BatchedWalkVecEnv(VecEnv):
             n_match = ((contact == 1.0) != swing).sum(axis=1)
             commands = np.array([cs.command for cs in self.commands], dtype=float)
             terms = tracking_terms(
-                w, commands, core[:, 6:9], core[:, 3:6], core[:, 0:3], n_match, fell, packed[:, 13:25], self.robot.q_standing
+                w,
+                commands,
+                core[:, 6:9],
+                core[:, 3:6],
+                core[:, 0:3],
+                n_match,
+                fell,
+                packed[:, 13:25],
+                self.robot.q_standing,
             )
             total = np.zeros(len(fell))
             for t in terms.values():

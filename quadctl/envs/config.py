@@ -124,12 +124,6 @@ class TerrainConfig:
         """True for generated terrain, False for a world file."""
         return self.world is None
 
-    def world_path(self) -> Path:
-        """The world file (a named world or the path as given)."""
-        if self.world is None:
-            raise ConfigError("TerrainConfig", "world", None, "a world file (this terrain is generated)")
-        return paths.WORLD_FILES.get(self.world, Path(self.world))
-
     def spec(
         self, seed: int, kind: str | None = None, level: int | None = None, hip_height: float = GaitParams.body_height
     ) -> TerrainSpec:

@@ -90,7 +90,7 @@ def build_env_world(config: EnvConfig, robot: Robot | None = None) -> World:
         return build_world(
             spec=terrain.spec(terrain.seeds[0], hip_height=h), elevation=terrain.elevation_for(h), robot=robot
         )
-    return world_for_robot(terrain.world_path(), robot)
+    return world_for_robot(terrain.world, robot)
 
 
 #: Noise scales of the "proprio" layout's 37 entries (gravity, gyro, body velocity, q, dq, contacts).
