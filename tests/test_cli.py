@@ -88,6 +88,11 @@ def _probes(tmp_path, finished_run):
             "argument --level: invalid choice: 9 (choose from 0, 1, 2, 3, 4, 5)",
         ),
         ("training/evaluate.py", ["--gait", str(broken)], f"{broken}: YAML syntax error at line 2, column 1"),
+        (
+            "training/evaluate.py",
+            ["--half-width", "-2"],
+            "argument --half-width: '-2' is invalid; allowed: a finite number > 0",
+        ),
         ("training/select_checkpoint.py", ["runs/x", "--trials", "0"], "argument --trials: '0' is invalid"),
         ("training/select_checkpoint.py", [str(tmp_path / "nope")], f"{tmp_path / 'nope'}: no such run or policy"),
         ("training/train_ppo.py", ["--resume", "runs/nope"], "--resume runs/nope: no such run directory; allowed: a "),

@@ -15,7 +15,7 @@ runs in the environment stored with it (its config.yaml), on these terrains; the
 the main policy's robot on the same course (its terrain kind and extent), e.g. Go1's:
 
     python training/evaluate.py --model policies/go1_adaptive --residual-model none \
-        --gait gaits/search/go1/bumps_L4.yaml --json runs/evaluation_go1.json
+        --gait gaits/search/go1/bumps_L4.yaml --half-width 12 --json runs/evaluation_go1.json
 
 Distances and speeds are measured in simulated time along the start heading.
 
@@ -104,6 +104,12 @@ def main(argv: list[str] | None = None) -> int:
         help="first test terrain seed (test seeds only, see quadctl.splits)",
     )
     p.add_argument("--world", type=Path, help="a world XML (including robot.xml) for the rough rows")
+    p.add_argument(
+        "--half-width",
+        type=positive_float,
+        help="half width of the rough rows' generated terrain [m], for every row alike (default: the "
+        "policy's course); wide enough that trials started up to 0.2 rad off the x axis stay on it",
+    )
     p.add_argument("--gait", type=Path, help="YAML gait parameters for the baseline rows (examples/tune_gait.py)")
     p.add_argument("--json", type=Path, default=Path("runs/evaluation.json"), help="where to write the rows")
     p.add_argument("--plot", type=Path, default=Path("runs/evaluation_xt.png"), help="x(t) plot of every trial")
@@ -133,6 +139,8 @@ def main(argv: list[str] | None = None) -> int:
 
     def rough(config: EnvConfig) -> EnvConfig:
         config = config.replace(terrain_level=args.level)
+        if args.half_width is not None:
+            config = config.replace(terrain_half_width=args.half_width)
         if args.world is not None:
             return config.for_trials(args.seconds, world=str(args.world))
         return config.for_trials(args.seconds, seeds=tuple(seeds))
