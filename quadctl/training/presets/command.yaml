@@ -4,19 +4,16 @@
 # yaw rate +-1.5 rad/s), zero components with probabilities 0.15 / 0.5 / 0.4, the whole command
 # zero (stand still) with probability 0.15 on top (without it an all-zero command was 3 % of the
 # draws and the policy drifted and fell when told to stand on rough ground), resampled at
-# exponential intervals of 5 s mean. The tracking reward with the stand-still penalty, 0.5 per rad
-# of the joints' distance from the standing pose while the command is zero (legged_gym's and
-# Playground's term): the velocity terms do not see a 5 cm creep in 10 s. Smooth bumps at the
-# middle level (3) on 50 training terrains of 30 m x 20 m around the start; the evaluation
-# (training/evaluate_commands.py) uses flat ground and held-out test terrains of the same kind and
-# level. The batched environment, 128 x 16 samples per rollout, as adaptive_batched.yaml; 5 M
-# steps (the runs' validation tracking was best at 2.8 M and 7.6 M steps of 8 M and no better at
-# the end).
+# exponential intervals of 5 s mean. Smooth bumps at the middle level (3) on 50 training terrains
+# of 30 m x 20 m around the start; the evaluation (training/evaluate_commands.py) uses flat ground
+# and held-out test terrains of the same kind and level. The batched environment, 128 x 16 samples
+# per rollout, as adaptive_batched.yaml. The shipped policy is this preset with --seed 1. (A run
+# with the stand-still penalty, reward_weights: {stand_still: -0.5}, for 5 M steps tracked worse on
+# validation terrain and drifted as far when told to stand: README, Velocity commands.)
 env:
   action: adaptive
   observation: proprio
   reward: tracking
-  reward_weights: {stand_still: -0.5}
   terrain:
     world: null
     kind: bumps
@@ -33,7 +30,7 @@ env:
     zero_probability: [0.15, 0.5, 0.4]
     resample_seconds: 5.0
     stand_probability: 0.15
-total_timesteps: 5000000
+total_timesteps: 8000000
 seed: 0
 n_envs: 128
 vec_env: batched
