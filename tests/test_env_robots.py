@@ -112,3 +112,29 @@ def test_go1_batched_members_equal_single_environments():
         np.testing.assert_array_equal(rb, rs)
         np.testing.assert_array_equal(db, ds)
     batched.close()
+
+
+def test_shipped_go1_policy_outwalks_its_tuned_gait_on_held_out_bumps():
+    """policies/go1_adaptive on two held-out terrains (the README's 20-trial table measures it in
+    full): no fall, and farther than Go1's tuned fixed gait on the same trials."""
+    _go1()
+    from conftest import REPO_ROOT
+
+    from quadctl.evaluation import run_trial, zero_policy
+    from quadctl.gait import load_gait
+    from quadctl.training import load_policy
+
+    trained = load_policy(REPO_ROOT / "policies" / "go1_adaptive")
+    seeds = (20_000, 20_001)
+    policy_env = make_env(trained.env.for_trials(8.0, seeds=seeds))
+    tuned = trained.env.replace(
+        gait=load_gait(REPO_ROOT / "gaits" / "search" / "go1" / "bumps_L4.yaml"), action="residual"
+    )
+    gait_env = make_env(tuned.for_trials(8.0, seeds=seeds))
+    for i, s in enumerate(seeds):
+        learned = run_trial(policy_env, trained.policy, seconds=8.0, seed=i, terrain_seed=s)
+        fixed = run_trial(gait_env, zero_policy(gait_env), seconds=8.0, seed=i, terrain_seed=s)
+        assert not learned.fell and not fixed.fell
+        assert learned.distance > 1.1 * fixed.distance, (learned.distance, fixed.distance)
+    policy_env.close()
+    gait_env.close()
