@@ -22,6 +22,10 @@ from quadctl.commands import CommandRanges
 #: command policy is asked to reach; :func:`tracking_score` measures errors in these units.
 TARGET_VELOCITY_ERROR = 0.10
 TARGET_YAW_RATE_ERROR = 0.20
+#: Standing target: under the zero command the trunk moves less than this [m] (horizontally, from
+#: the reset) in STAND_SECONDS [s] of simulated time.
+TARGET_STAND_DISPLACEMENT = 0.05
+STAND_SECONDS = 10.0
 
 
 def command_grid(ranges: CommandRanges, counts: tuple[int, int, int]) -> list[tuple[float, float, float]]:

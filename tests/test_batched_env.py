@@ -127,7 +127,7 @@ def test_members_follow_commands_randomisation_and_pushes_as_single_environments
         terrain=TerrainConfig(world=None, level=2, seeds=(3, 4)),
         observation="proprio",
         reward="tracking",
-        reward_weights={"stand_still": -0.5},
+        reward_weights={"stand_still": -0.5, "stand_speed": -2.0},
         commands=CommandSampling(resample_seconds=0.3, stand_probability=0.4),
         randomization=Randomization(
             friction=(0.5, 1.2),

@@ -76,15 +76,26 @@ def test_tracking_score_is_the_errors_in_units_of_their_targets():
     assert tracking_score({"rms_velocity_error": 0.05, "rms_yaw_rate_error": 0.4}) == pytest.approx(2.5)
 
 
-def test_command_policies_are_chosen_by_falls_then_tracking_score():
+def _row(step, falls, score, stand_falls=0, stand=0.01):
+    return {
+        "step": step,
+        "falls": falls,
+        "tracking_score": score,
+        "stand_falls": stand_falls,
+        "stand_displacement_max": stand,
+    }
+
+
+def test_command_policies_are_chosen_by_falls_then_standing_then_tracking_score():
     choose = _script("select_checkpoint").choose_tracking
-    rows = [
-        {"step": 1, "falls": 0, "tracking_score": 3.0},
-        {"step": 2, "falls": 1, "tracking_score": 1.0},
-        {"step": 3, "falls": 0, "tracking_score": 2.5},
-        {"step": 4, "falls": 0, "tracking_score": 2.5},
-    ]
+    rows = [_row(1, 0, 3.0), _row(2, 1, 1.0), _row(3, 0, 2.5), _row(4, 0, 2.5)]
     assert choose(rows)["step"] == 4
+    # A fall while told to stand counts as a fall.
+    assert choose([_row(1, 0, 3.0), _row(2, 0, 1.0, stand_falls=1)])["step"] == 1
+    # Standing within 5 cm comes before tracking: the better tracker that drifts 5 cm loses.
+    assert choose([_row(1, 0, 3.0, stand=0.049), _row(2, 0, 1.0, stand=0.05)])["step"] == 1
+    # When none stands within the target, tracking decides.
+    assert choose([_row(1, 0, 3.0, stand=0.09), _row(2, 0, 1.0, stand=0.06)])["step"] == 2
 
 
 def test_select_checkpoint_ranks_a_command_run_by_tracking(tmp_path):
@@ -110,9 +121,11 @@ def test_select_checkpoint_ranks_a_command_run_by_tracking(tmp_path):
     record = json.loads((run_dir / "selection.json").read_text())
     assert record["rule"].startswith("command grid 3x3x3")
     assert [r["checkpoint"] for r in record["rows"]] == ["step_0000000512", "step_0000001024"]
+    assert "zero-command" in record["rule"]
     for row in record["rows"]:
         assert row["trials"] == 27 and np.isfinite(row["tracking_score"])
         assert row["tracking_score"] == pytest.approx(tracking_score(row))
+        assert 0 <= row["stand_falls"] <= 10 and 0.0 <= row["stand_displacement_max"] < 1.0
 
 
 def test_the_shipped_command_policy_tracks_forward_and_turning_commands():

@@ -268,3 +268,20 @@ def test_a_missing_extra_is_a_typed_error_naming_the_install(blocked, statement,
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.returncode == 3, done.stderr
     assert done.stdout.strip() == message
+
+
+def test_the_state_estimate_skips_the_foot_kinematics_only_where_no_observation_reads_them(robot):
+    from quadctl.deploy.state import StateEstimate
+
+    config = EnvConfig(terrain=TerrainConfig(world="flat"))
+    env = make_env(config.for_trials(1.0, seeds=(10_000,)), robot=robot)
+    env.reset(seed=0)
+    m = example.measure(env.sim, env.sim.read())
+    env.close()
+    proprio, _ = StateEstimate(robot, "proprio").reading(m)
+    reference, _ = StateEstimate(robot, "reference").reading(m)
+    assert np.isnan(proprio.foot_pos).all() and np.isnan(proprio.foot_vel).all()
+    # Everything else is the same estimate (the proprio layout places the base at the origin).
+    np.testing.assert_array_equal(proprio.packed[3:37], reference.packed[3:37])
+    np.testing.assert_array_equal(proprio.packed[61:], reference.packed[61:])
+    assert np.isfinite(reference.packed).all()

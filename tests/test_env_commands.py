@@ -307,3 +307,21 @@ def test_stand_still_penalises_the_joints_distance_from_the_standing_pose_under_
         seen[command] = info["reward/stand_still"]
     assert seen[(0.0, 0.0, 0.0)] < -0.01  # random actions move the joints off the standing pose
     env.close()
+
+
+def test_stand_speed_penalises_the_trunks_horizontal_speed_under_the_zero_command_only():
+    env = make_env(SMALL.replace(reward_weights={"stand_speed": -2.0}))
+    rng = np.random.default_rng(4)
+    seen = {}
+    for command in ((0.0, 0.0, 0.0), (0.3, 0.0, 0.0), (0.0, 0.0, 0.5)):
+        env.reset(seed=2, options={"command": command})
+        for _ in range(20):
+            _, reward, _, _, info = env.step(rng.uniform(-1, 1, 16))
+            sim = env.unwrapped.sim
+            v = sim.body_rotation().T @ sim.read().body_linvel  # the body-frame velocity the reward reads
+            expected = -2.0 * float(np.hypot(v[0], v[1])) if not any(command) else 0.0
+            assert info["reward/stand_speed"] == pytest.approx(expected, rel=1e-9, abs=0.0)
+            assert reward == pytest.approx(sum(v for k, v in info.items() if k.startswith("reward/")), rel=1e-12)
+        seen[command] = info["reward/stand_speed"]
+    assert seen[(0.0, 0.0, 0.0)] < -0.001  # random actions shake the trunk
+    env.close()

@@ -300,3 +300,18 @@ def test_measured_attitudes_that_are_not_three_numbers_are_refused(robot, bad):
 
 def test_the_parameter_names_match_the_gait_fields():
     assert set(PARAM_NAMES) <= set(GAIT_FIELD_RANGES)
+
+
+_finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=300, deadline=None)
+@given(packed=st.lists(_finite, min_size=65, max_size=65), rotation=st.lists(_finite, min_size=9, max_size=9))
+def test_one_proprio_row_is_bitwise_the_row_of_the_batched_rows(packed, rotation):
+    """The single environment and the runner build the "proprio" entries one reading at a time
+    (proprio_row), the batched environment N at a time (proprio_rows): the same bits, -0.0 included."""
+    from quadctl.envs.walk import proprio_row, proprio_rows
+
+    p, r = np.array(packed), np.array(rotation).reshape(3, 3)
+    one, batched = proprio_row(p, r), proprio_rows(p[None], r[None])[0]
+    assert one.tobytes() == batched.tobytes()

@@ -13,8 +13,12 @@ distance. A policy trained with
 velocity commands (``env.commands`` set) is ranked by how it follows them instead: a grid of
 3 x 3 x 3 commands over its command box (quadctl.command_tracking), each held for ``--seconds`` on
 a validation terrain of its training kind and level (the grid's commands cycle over the
-``--trials`` validation seeds); the rule: fewest falls, then the lowest tracking score (windowed
-RMS errors in units of their targets, 0.1 m/s and 0.2 rad/s, summed). PPO's last iterate is
+``--trials`` validation seeds), and the zero command for 10 s on each of the first ``STAND_TRIALS``
+of those terrains; the rule: fewest falls (grid and zero-command trials), then the checkpoints
+whose trunk stayed within the standing target (5 cm in 10 s) in every zero-command trial, then the
+lowest tracking score (windowed RMS errors in units of their targets, 0.1 m/s and 0.2 rad/s,
+summed). The standing condition came after the shipped command run's first selection, which
+ranked by tracking alone and picked a checkpoint that drifted 5.4 cm on test. PPO's last iterate is
 not its best policy (the learning curve of the shipped run went from 0 to 2 falls in 4 validation
 trials over its last 100k steps), so the final model is one candidate among the checkpoints rather
 than the answer by default.
@@ -42,7 +46,14 @@ from pathlib import Path
 import numpy as np
 
 from quadctl.cli import ArgumentParser, command, nonnegative_int, positive_float, positive_int
-from quadctl.command_tracking import command_grid, summarise_tracking, track_command, tracking_score
+from quadctl.command_tracking import (
+    STAND_SECONDS,
+    TARGET_STAND_DISPLACEMENT,
+    command_grid,
+    summarise_tracking,
+    track_command,
+    tracking_score,
+)
 from quadctl.envs import make_env
 from quadctl.envs.command_walk import command_terrain
 from quadctl.envs.config import EnvConfig
@@ -63,6 +74,15 @@ RESET_SEED_START = 5000
 TRACKING_GRID = (3, 3, 3)
 #: Simulated seconds of each tracking trial before its errors count [s], and their window [s].
 TRACKING_SETTLE, TRACKING_WINDOW = 1.0, 0.5
+#: Zero-command trials per command-policy checkpoint, from reset seeds STAND_SEED_START + i.
+STAND_TRIALS = 10
+STAND_SEED_START = 6000
+#: The rule a command run's selection.json records (``--reuse`` takes only rows ranked by it).
+TRACKING_RULE = (
+    f"command grid {'x'.join(map(str, TRACKING_GRID))} and {STAND_TRIALS} zero-command trials of "
+    f"{STAND_SECONDS:g} s: fewest falls, then trunk within {TARGET_STAND_DISPLACEMENT * 100:g} cm in every "
+    "zero-command trial, then lowest tracking score, then later step"
+)
 
 
 def choose(rows: list[dict]) -> dict:
@@ -71,12 +91,22 @@ def choose(rows: list[dict]) -> dict:
 
 
 def choose_tracking(rows: list[dict]) -> dict:
-    """The rule for command policies: fewest falls, then the lowest tracking score, then the later step."""
-    return min(rows, key=lambda r: (r["falls"], r["tracking_score"], -r["step"]))
+    """The rule for command policies: fewest falls (grid and zero-command trials), then standing
+    within the target in every zero-command trial, then the lowest tracking score, then the later step."""
+    return min(
+        rows,
+        key=lambda r: (
+            r["falls"] + r["stand_falls"],
+            not r["stand_displacement_max"] < TARGET_STAND_DISPLACEMENT,
+            r["tracking_score"],
+            -r["step"],
+        ),
+    )
 
 
 def tracking_row(env_config: EnvConfig, home: Path, seeds: list[int], seconds: float) -> dict:
-    """A command policy's tracking summary (without its per-command rows) and score on the grid."""
+    """A command policy's tracking summary on the grid (without its per-command rows), its score,
+    and its zero-command trials' falls and largest trunk displacement [m]."""
     trained = load_policy(home)
     commands = command_grid(env_config.commands.ranges, TRACKING_GRID)
     terrain_seeds = [seeds[i % len(seeds)] for i in range(len(commands))]
@@ -102,9 +132,32 @@ def tracking_row(env_config: EnvConfig, home: Path, seeds: list[int], seconds: f
         ]
     finally:
         env.close()
+    env = make_env(config.replace(episode_seconds=STAND_SECONDS + 1.0))
+    try:
+        still = [
+            track_command(
+                env,
+                trained.policy,
+                (0.0, 0.0, 0.0),
+                STAND_SECONDS,
+                TRACKING_SETTLE,
+                TRACKING_WINDOW,
+                STAND_SEED_START + i,
+                seeds[i % len(seeds)],
+            )
+            for i in range(STAND_TRIALS)
+        ]
+    finally:
+        env.close()
     summary = summarise_tracking(trials)
     del summary["per_command"]
-    return {**summary, "tracking_score": tracking_score(summary)}
+    stand = summarise_tracking(still)
+    return {
+        **summary,
+        "tracking_score": tracking_score(summary),
+        "stand_falls": stand["falls"],
+        "stand_displacement_max": stand["max_displacement"],
+    }
 
 
 def policy_home(checkpoint: Path, converted: Path, trust_pickle: bool) -> Path:
@@ -167,6 +220,8 @@ def main(argv: list[str] | None = None) -> int:
         same = (record["validation_terrain_seeds"], record["seconds"]) == (seeds, args.seconds)
         if not same:
             p.error(f"{previous} was made with other validation seeds or trial length; run without --reuse")
+        if config.env.commands is not None and record["rule"] != TRACKING_RULE:
+            p.error(f"{previous} was ranked by another rule ({record['rule']!r}); run without --reuse")
         rows = [r for r in record["rows"] if r["step"] >= args.min_step]
         for r in rows:
             verify_checkpoint(args.run_dir / "checkpoints" / r["checkpoint"])
@@ -190,7 +245,8 @@ def main(argv: list[str] | None = None) -> int:
             print(
                 f"{ckpt.name}: RMS (vx, vy) {row['rms_velocity_error']:.3f} m/s, yaw rate "
                 f"{row['rms_yaw_rate_error']:.3f} rad/s, score {row['tracking_score']:.2f}, "
-                f"falls {row['falls']}/{row['trials']}",
+                f"falls {row['falls']}/{row['trials']}; zero command: trunk moved at most "
+                f"{row['stand_displacement_max'] * 100:.1f} cm, falls {row['stand_falls']}/{STAND_TRIALS}",
                 flush=True,
             )
     elif todo:
@@ -225,12 +281,7 @@ def main(argv: list[str] | None = None) -> int:
         )
     best = choose_tracking(rows) if tracking else choose(rows)
     record = {
-        "rule": (
-            f"command grid {'x'.join(map(str, TRACKING_GRID))}: fewest falls, then lowest tracking score, "
-            "then later step"
-            if tracking
-            else "fewest falls, then largest mean distance, then later step"
-        ),
+        "rule": TRACKING_RULE if tracking else "fewest falls, then largest mean distance, then later step",
         "validation_terrain_seeds": seeds,
         "seconds": args.seconds,
         "terrain_level": config.env.terrain.level,

@@ -8,6 +8,9 @@ velocity::
 
     p_foot_world = base_position + R p_b
     v_foot_world = base_velocity + R (w_b x p_b + J dq_leg)
+
+The ``"proprio"`` layout reads no foot state, so for it the kinematics are skipped and the
+reading's foot positions and velocities are NaN (not estimated), which no observation reads.
 """
 
 from __future__ import annotations
@@ -47,6 +50,8 @@ class StateEstimate:
         self.kinematics = LegKinematics(robot)
         self.layout = layout
         self.required = REQUIRED_ESTIMATES[layout]
+        #: Whether the layout reads the feet's positions and velocities (estimated only then).
+        self.estimates_feet = layout != "proprio"
 
     def reading(self, m: RobotMeasurement, time: float = 0.0) -> tuple[SensorReading, np.ndarray]:
         """(the reading, the (3, 3) body-to-world rotation) of one measurement.
@@ -88,15 +93,18 @@ class StateEstimate:
         quat = packed[3:7]
         quat /= math.sqrt(norm2)
         rot = rotation_from_quat(quat)
-        kin = self.kinematics
-        kin.update(q)
-        p_b = kin.foot_positions()
-        wx, wy, wz = w_body.tolist()
-        # w x p for each foot row p: p @ skew(w).T.
-        skew_t = np.array([[0.0, wz, -wy], [-wz, 0.0, wx], [wy, -wx, 0.0]])
-        v_rel_b = p_b @ skew_t + (kin.leg_jacobian_blocks() @ dq.reshape(4, 3, 1)).reshape(4, 3)
-        packed[37:49] = (p_base + p_b @ rot.T).ravel()
-        packed[49:61] = (v_base + v_rel_b @ rot.T).ravel()
+        if self.estimates_feet:
+            kin = self.kinematics
+            kin.update(q)
+            p_b = kin.foot_positions()
+            wx, wy, wz = w_body.tolist()
+            # w x p for each foot row p: p @ skew(w).T.
+            skew_t = np.array([[0.0, wz, -wy], [-wz, 0.0, wx], [wy, -wx, 0.0]])
+            v_rel_b = p_b @ skew_t + (kin.leg_jacobian_blocks() @ dq.reshape(4, 3, 1)).reshape(4, 3)
+            packed[37:49] = (p_base + p_b @ rot.T).ravel()
+            packed[49:61] = (v_base + v_rel_b @ rot.T).ravel()
+        else:
+            packed[37:61] = np.nan
         v = packed
         reading = SensorReading(
             time, v[0:3], v[3:7], v[7:10], v[10:13], v[13:25], v[25:37],

@@ -6,8 +6,8 @@ terms (forward speed, lateral speed, contact-phase match, attitude, alive, fall)
 environment with velocity commands, the tracking terms of MuJoCo Playground's joystick task
 (:func:`tracking_terms`: exp(-error^2 / sigma) for the body-frame velocity and the yaw rate,
 penalties on vertical speed, roll and pitch rates and tilt, and legged_gym's and Playground's
-stand-still penalty on the joints' distance from the standing pose while the command is zero) with
-the contact, alive and fall terms.
+stand-still penalty on the joints' distance from the standing pose while the command is zero, and
+a linear penalty on the trunk's horizontal speed then) with the contact, alive and fall terms.
 """
 
 from __future__ import annotations
@@ -45,6 +45,10 @@ class RewardWeights:
         stand_still: per rad of sum_j |q_j - q_standing,j| while the command in force is the zero
             command (negative; command envs). The velocity terms barely see a slow creep (5 cm in
             10 s is 0.005 m/s); this asks a robot told to stand to hold its standing pose.
+        stand_speed: per m/s of horizontal trunk speed |v_body,xy| while the command in force is
+            the zero command (negative; command envs). Linear, so a slow creep costs in
+            proportion to its speed, where the tracking kernel's loss grows with its square
+            (0.005 m/s: 2.5e-4 of the kernel's 1.0).
     """
 
     forward: float = 2000.0
@@ -62,6 +66,7 @@ class RewardWeights:
     ang_vel_xy: float = 0.0
     orientation: float = 0.0
     stand_still: float = 0.0
+    stand_speed: float = 0.0
 
     def __post_init__(self) -> None:
         if not (
@@ -85,6 +90,7 @@ class RewardWeights:
             "ang_vel_xy",
             "orientation",
             "stand_still",
+            "stand_speed",
         ):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)):
@@ -161,6 +167,7 @@ def tracking_terms(
     ez = command[:, 2] - gyro[:, 2]
     sigma = w.tracking_sigma
     vz = velocity_body[:, 2]
+    standing = (command == 0.0).all(axis=1)
     return {
         "reward/tracking_lin": w.tracking_lin * np.exp(-(ex * ex + ey * ey) / sigma),
         "reward/tracking_yaw": w.tracking_yaw * np.exp(-(ez * ez) / sigma),
@@ -168,8 +175,13 @@ def tracking_terms(
         "reward/ang_vel_xy": w.ang_vel_xy * (gyro[:, 0] * gyro[:, 0] + gyro[:, 1] * gyro[:, 1]),
         "reward/orientation": w.orientation
         * (gravity_body[:, 0] * gravity_body[:, 0] + gravity_body[:, 1] * gravity_body[:, 1]),
-        "reward/stand_still": w.stand_still
-        * np.where((command == 0.0).all(axis=1), np.abs(q - q_standing).sum(axis=1), 0.0),
+        "reward/stand_still": w.stand_still * np.where(standing, np.abs(q - q_standing).sum(axis=1), 0.0),
+        "reward/stand_speed": w.stand_speed
+        * np.where(
+            standing,
+            np.sqrt(velocity_body[:, 0] * velocity_body[:, 0] + velocity_body[:, 1] * velocity_body[:, 1]),
+            0.0,
+        ),
         "reward/contact": (w.contact_match * n_match + w.contact_mismatch * (4 - n_match)).astype(float),
         "reward/alive": np.full(len(n_match), float(w.alive)),
         "reward/fall": np.where(fell, float(w.fall), 0.0),

@@ -122,6 +122,21 @@ def proprio_rows(packed: np.ndarray, rotation: np.ndarray) -> np.ndarray:
     return out
 
 
+def proprio_row(packed: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+    """One reading's row of :func:`proprio_rows`: (37,) from its (65,) packed values and (3, 3)
+    body-to-world rotation, with the same operations in the same order (so bitwise the same row),
+    on Python floats: for one reading that is several times faster than the (1, .) arrays."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
+    v0, v1, v2 = packed[7:10].tolist()
+    out = np.empty(37)
+    out[0:3] = (-r20, -r21, -r22)
+    out[3:6] = packed[10:13]
+    out[6:9] = (r00 * v0 + r10 * v1 + r20 * v2, r01 * v0 + r11 * v1 + r21 * v2, r02 * v0 + r12 * v1 + r22 * v2)
+    out[9:33] = packed[13:37]
+    out[33:37] = packed[61:65]
+    return out
+
+
 class ObservationLayout:
     """The observation vector of an :class:`EnvConfig`'s layout (``config.observation``, see the
     module docstring), from a sensor reading and the gait parameters in force.
@@ -181,15 +196,18 @@ class ObservationLayout:
                 raise ConfigError(
                     "ObservationLayout.build", "body_rotation, command", None, "given for the 'proprio' layout"
                 )
-            core = proprio_rows(r.packed[None], np.asarray(body_rotation)[None])[0]
+            core = proprio_row(r.packed, np.asarray(body_rotation))
             if noise is not None:
                 core = core + noise
-            parts = [core]
+            obs = np.empty(self.dim)
+            obs[:37] = core
+            k = 37
             if self.has_command:
-                parts.append(np.array(command, dtype=float))
+                obs[37:40] = command
+                k = 40
             if n:
-                parts.append(np.array(self.normalised_params(params)))
-            return np.concatenate(parts)
+                obs[k:] = self.normalised_params(params)
+            return obs
         if self.layout == "reference":
             # The reference layout's first 65 entries are SensorReading.packed, in the same order.
             obs = np.empty(65 + n)
