@@ -13,16 +13,17 @@ robot and settles it (the environment's reset); from then on every joint target 
 ``DeployRunner.step``, fed with a :class:`~quadctl.deploy.RobotMeasurement` read like a robot's
 sensors: joint encoders, the IMU (orientation quaternion, gyro), foot contact switches, and the
 base position and linear velocity, which a robot estimates and which are taken here from the
-simulator (``base_position_estimate``, ``base_velocity_estimate``). Foot positions and velocities
-the runner computes itself from the kinematics.
+simulator (``base_position_estimate``, ``base_velocity_estimate``). Foot positions and velocities,
+on the layouts that read them (reference, local), the runner computes itself from the kinematics.
 
 Distance is measured as evaluate.py measures it (along the start heading, simulated time), and a
 fall as it detects one. ``--compare`` (default) then runs evaluate.py's own trial (the torch
 policy in the environment) and prints both distances and their difference. They do not agree to
 the bit: the runner's ONNX actions differ from torch's by up to ~1e-6, its foot states (from the
-kinematics) differ from MuJoCo's foot sensors by up to ~1e-13, and a 17 s walk amplifies such
-differences (measured: -0.27 % and +0.13 % for the adaptive policy's trials 0 and 1, -0.26 % for
-the residual policy's trial 0; see tests/test_deploy.py for the step-by-step agreement).
+kinematics; reference and local layouts) differ from MuJoCo's foot sensors by up to ~1e-13, and a
+17 s walk amplifies such differences (measured: -0.27 % and +0.13 % for the adaptive policy's
+trials 0 and 1, -0.26 % for the residual policy's trial 0; see tests/test_deploy.py for the
+step-by-step agreement).
 
 ``--bag DIR`` records the runner's trial as a ROS 2 bag (MCAP; quadctl.ros2.TrialBags), stamped with
 simulated time: ``DIR/runner_<trial>`` holds /clock, /joint_states, /joint_targets (the runner's

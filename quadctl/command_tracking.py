@@ -6,7 +6,9 @@ body frame against (vx, vy) and its yaw rate against the command at every policy
 averaged over a trailing window (the primary figure: a trot's trunk sways and yaws within every
 cycle, which is not a tracking error) and instantaneous. :func:`summarise_tracking` pools trials
 into RMS errors over all their steps, with falls and a per-command breakdown;
-:func:`tracking_score` is the one number checkpoint selection ranks by. Simulated time throughout.
+:func:`zero_command_trials` holds the zero command (how far the trunk ends from where it was reset);
+:func:`tracking_score` is the number checkpoint selection ranks by once falls and standing have
+been compared (training/select_checkpoint.py). Simulated time throughout.
 """
 
 from __future__ import annotations
@@ -22,8 +24,8 @@ from quadctl.commands import CommandRanges
 #: command policy is asked to reach; :func:`tracking_score` measures errors in these units.
 TARGET_VELOCITY_ERROR = 0.10
 TARGET_YAW_RATE_ERROR = 0.20
-#: Standing target: under the zero command the trunk moves less than this [m] (horizontally, from
-#: the reset) in STAND_SECONDS [s] of simulated time.
+#: Standing target: under the zero command the trunk ends less than this [m] (horizontally) from
+#: where it was reset, after STAND_SECONDS [s] of simulated time.
 TARGET_STAND_DISPLACEMENT = 0.05
 STAND_SECONDS = 10.0
 
@@ -96,6 +98,24 @@ def track_command(
         out[f"sq_vel{suffix}"] = ((v[:, 0] - command[0]) ** 2 + (v[:, 1] - command[1]) ** 2).tolist()
         out[f"sq_yaw{suffix}"] = ((v[:, 2] - command[2]) ** 2).tolist()
     return out
+
+
+def zero_command_trials(
+    env,
+    policy: Callable[[np.ndarray], np.ndarray] | None,
+    seconds: float,
+    settle: float,
+    window: float,
+    reset_seeds: Sequence[int],
+    terrain_seeds: Sequence[int | None],
+) -> list[dict]:
+    """Trials of :func:`track_command` under the zero command, trial i from reset seed
+    ``reset_seeds[i]`` on terrain ``terrain_seeds[i]``: their ``displacement`` is how far the trunk
+    ended from where it was reset, ``fell`` whether it fell."""
+    return [
+        track_command(env, policy, (0.0, 0.0, 0.0), seconds, settle, window, seed, terrain)
+        for seed, terrain in zip(reset_seeds, terrain_seeds, strict=True)
+    ]
 
 
 def _rms(trials: list[dict], key: str) -> float:

@@ -122,6 +122,15 @@ def test_select_checkpoint_ranks_a_command_run_by_tracking(tmp_path):
     assert record["rule"].startswith("command grid 3x3x3")
     assert [r["checkpoint"] for r in record["rows"]] == ["step_0000000512", "step_0000001024"]
     assert "zero-command" in record["rule"]
+    # --reuse takes rows ranked by this rule only: a record of the old rule (no standing figures) is refused.
+    old = {**record, "rule": "command grid 3x3x3: fewest falls, then lowest tracking score, then later step"}
+    (run_dir / "selection.json").write_text(json.dumps(old))
+    from quadctl.errors import UsageError
+
+    with pytest.raises(UsageError, match="ranked by another rule"):
+        _script("select_checkpoint").main.__wrapped__([str(run_dir), "--trials", "2", "--seconds", "1.2", "--reuse"])
+    (run_dir / "selection.json").write_text(json.dumps(record))
+    assert _script("select_checkpoint").main([str(run_dir), "--trials", "2", "--seconds", "1.2", "--reuse"]) == 0
     for row in record["rows"]:
         assert row["trials"] == 27 and np.isfinite(row["tracking_score"])
         assert row["tracking_score"] == pytest.approx(tracking_score(row))

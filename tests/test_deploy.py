@@ -193,6 +193,23 @@ def test_onnx_policy_matches_torch_on_recorded_observations():
 
 
 @needs_shipped
+def test_one_observation_calls_return_their_own_arrays_and_refuse_a_wrong_size():
+    """Single calls run through buffers bound to the session: each returns a new array (a later
+    call does not change an earlier result), and a wrong size raises rather than broadcasting."""
+    policy = OnnxPolicy(read_verified(SHIPPED_POLICY)[ONNX_FILE])
+    obs = np.random.default_rng(2).normal(size=(2, policy.observation_dim))
+    first = policy(obs[0])
+    kept = first.copy()
+    second = policy(obs[1])
+    np.testing.assert_array_equal(first, kept)
+    assert not np.array_equal(first, second)
+    np.testing.assert_array_equal(np.array([first, second]), policy.batch(obs))
+    for bad in (np.zeros(policy.observation_dim - 1), 0.5, np.zeros((2, policy.observation_dim))):
+        with pytest.raises(ValueError, match="cannot reshape"):
+            policy(bad)
+
+
+@needs_shipped
 def test_export_cli_writes_a_listed_onnx_file_that_the_runner_loads(tmp_path):
     export = load_script("training/export.py")
     d = export_policy(SHIPPED, tmp_path / "policy", trust=True)

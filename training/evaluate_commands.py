@@ -36,7 +36,7 @@ from quadctl.cli import (
     positive_float,
     positive_int,
 )
-from quadctl.command_tracking import command_grid, summarise_tracking, track_command
+from quadctl.command_tracking import command_grid, summarise_tracking, track_command, zero_command_trials
 from quadctl.envs import make_env
 from quadctl.envs.command_walk import CommandWalkEnv, command_terrain
 from quadctl.envs.config import EnvConfig
@@ -140,19 +140,16 @@ def main(argv: list[str] | None = None) -> int:
             )
             # Zero command: how far the trunk drifts while told to stand (from reset to the end).
             env = make_env(config)
-            still = [
-                track_command(
-                    env,
-                    pol,
-                    (0.0, 0.0, 0.0),
-                    args.seconds,
-                    args.settle,
-                    args.window,
-                    ZERO_SEED_START + i,
-                    tseeds[i],
-                )
-                for i in range(args.zero_trials)
-            ]
+            n = args.zero_trials
+            still = zero_command_trials(
+                env,
+                pol,
+                args.seconds,
+                args.settle,
+                args.window,
+                range(ZERO_SEED_START, ZERO_SEED_START + n),
+                tseeds[:n],
+            )
             env.close()
             if still:
                 zero[f"{cname} | {tname}"] = z = summarise_tracking(still)

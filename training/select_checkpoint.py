@@ -15,10 +15,12 @@ velocity commands (``env.commands`` set) is ranked by how it follows them instea
 a validation terrain of its training kind and level (the grid's commands cycle over the
 ``--trials`` validation seeds), and the zero command for 10 s on each of the first ``STAND_TRIALS``
 of those terrains; the rule: fewest falls (grid and zero-command trials), then the checkpoints
-whose trunk stayed within the standing target (5 cm in 10 s) in every zero-command trial, then the
-lowest tracking score (windowed RMS errors in units of their targets, 0.1 m/s and 0.2 rad/s,
-summed). The standing condition came after the shipped command run's first selection, which
-ranked by tracking alone and picked a checkpoint that drifted 5.4 cm on test. PPO's last iterate is
+whose trunk ended within the standing target (5 cm of where it was reset, after 10 s) in every
+zero-command trial, then the lowest tracking score (windowed RMS errors in units of their targets,
+0.1 m/s and 0.2 rad/s, summed). The standing condition was added after the shipped command
+policy's selection, which ranked by tracking alone and picked a checkpoint that drifted 5.4 cm on
+test; ranked again by this rule that run keeps the same checkpoint (none of its checkpoints without
+a fall stands within 5 cm on validation terrain, so tracking decides). PPO's last iterate is
 not its best policy (the learning curve of the shipped run went from 0 to 2 falls in 4 validation
 trials over its last 100k steps), so the final model is one candidate among the checkpoints rather
 than the answer by default.
@@ -27,8 +29,8 @@ Writes ``RUN/selection.json`` (every checkpoint's row and the choice). ``--expor
 chosen checkpoint's pickle-free policy to ``DIR/policy/`` and, for SB3 users, copies its SB3 files
 to ``DIR/final_model.zip`` and ``DIR/vec_normalize.pkl``, with ``DIR/selection.json`` and the run's
 records beside them; the exported ``command.txt`` holds the training command and then this one.
-``--reuse`` takes the rows of an existing ``RUN/selection.json`` (same seeds and trial length)
-instead of evaluating again.
+``--reuse`` takes the rows of an existing ``RUN/selection.json`` (same seeds and trial length and,
+for a command run, the same rule) instead of evaluating again.
 
 Checkpoints written before the pickle-free format have no ``policy/``: ``--trust-pickle`` converts
 their SB3 files (into a temporary directory; the checkpoints stay as they are), which unpickles
@@ -53,6 +55,7 @@ from quadctl.command_tracking import (
     summarise_tracking,
     track_command,
     tracking_score,
+    zero_command_trials,
 )
 from quadctl.envs import make_env
 from quadctl.envs.command_walk import command_terrain
@@ -80,8 +83,8 @@ STAND_SEED_START = 6000
 #: The rule a command run's selection.json records (``--reuse`` takes only rows ranked by it).
 TRACKING_RULE = (
     f"command grid {'x'.join(map(str, TRACKING_GRID))} and {STAND_TRIALS} zero-command trials of "
-    f"{STAND_SECONDS:g} s: fewest falls, then trunk within {TARGET_STAND_DISPLACEMENT * 100:g} cm in every "
-    "zero-command trial, then lowest tracking score, then later step"
+    f"{STAND_SECONDS:g} s: fewest falls, then trunk ending within {TARGET_STAND_DISPLACEMENT * 100:g} cm of its "
+    "reset position in every zero-command trial, then lowest tracking score, then later step"
 )
 
 
@@ -134,19 +137,15 @@ def tracking_row(env_config: EnvConfig, home: Path, seeds: list[int], seconds: f
         env.close()
     env = make_env(config.replace(episode_seconds=STAND_SECONDS + 1.0))
     try:
-        still = [
-            track_command(
-                env,
-                trained.policy,
-                (0.0, 0.0, 0.0),
-                STAND_SECONDS,
-                TRACKING_SETTLE,
-                TRACKING_WINDOW,
-                STAND_SEED_START + i,
-                seeds[i % len(seeds)],
-            )
-            for i in range(STAND_TRIALS)
-        ]
+        still = zero_command_trials(
+            env,
+            trained.policy,
+            STAND_SECONDS,
+            TRACKING_SETTLE,
+            TRACKING_WINDOW,
+            range(STAND_SEED_START, STAND_SEED_START + STAND_TRIALS),
+            [seeds[i % len(seeds)] for i in range(STAND_TRIALS)],
+        )
     finally:
         env.close()
     summary = summarise_tracking(trials)
@@ -290,8 +289,14 @@ def main(argv: list[str] | None = None) -> int:
         "rows": rows,
     }
     write_json_atomic(args.run_dir / "selection.json", record)
-    figure = f"score {best['tracking_score']:.2f}" if tracking else f"distance {best['distance_mean']:.2f} m"
-    print(f"chosen: {best['checkpoint']} (falls {best['falls']}, {figure})")
+    if tracking:
+        figure = (
+            f"falls {best['falls']} + {best['stand_falls']} standing, zero command at most "
+            f"{best['stand_displacement_max'] * 100:.1f} cm, score {best['tracking_score']:.2f}"
+        )
+    else:
+        figure = f"falls {best['falls']}, distance {best['distance_mean']:.2f} m"
+    print(f"chosen: {best['checkpoint']} ({figure})")
     if args.export is not None:
         out = args.export
         src = args.run_dir / "checkpoints" / best["checkpoint"]

@@ -45,7 +45,7 @@ class OnnxPolicy:
         observation_dim, action_dim: sizes read from the graph's input and output.
 
     One observation (:meth:`__call__`) runs through buffers bound to the session once (ONNX
-    Runtime's I/O binding: no allocation per call, about 3 us of the 13 us a call takes), so an
+    Runtime's I/O binding: no allocation per call; 10 us a call instead of 13.5 us here), so an
     instance serves one caller at a time; :meth:`batch` allocates per call.
     """
 

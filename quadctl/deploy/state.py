@@ -58,7 +58,8 @@ class StateEstimate:
 
         On the ``"local"`` layout, which has no world x, y, the base is placed at
         ``(0, 0, base_height_above_terrain_estimate)`` over terrain at height 0; on the
-        ``"proprio"`` layout, which reads no position, at the origin.
+        ``"proprio"`` layout, which reads no position, at the origin, and the reading's
+        ``foot_pos`` and ``foot_vel`` are NaN (not estimated: that layout reads no foot state).
 
         Raises:
             MeasurementError: naming the field that is missing, misshapen or not finite.

@@ -124,8 +124,8 @@ def proprio_rows(packed: np.ndarray, rotation: np.ndarray) -> np.ndarray:
 
 def proprio_row(packed: np.ndarray, rotation: np.ndarray) -> np.ndarray:
     """One reading's row of :func:`proprio_rows`: (37,) from its (65,) packed values and (3, 3)
-    body-to-world rotation, with the same operations in the same order (so bitwise the same row),
-    on Python floats: for one reading that is several times faster than the (1, .) arrays."""
+    body-to-world rotation (float64 both), with the same operations in the same order (so bitwise
+    the same row), on Python floats: for one reading several times faster than (1, .) arrays."""
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
     v0, v1, v2 = packed[7:10].tolist()
     out = np.empty(37)
