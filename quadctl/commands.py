@@ -166,6 +166,9 @@ class CommandConfig:
             the gait at its next stance); ``"step"``: the gait goes on, stepping in place.
         max_acceleration: bound of the change of the followed vx and vy [m/s^2]; None: none.
         max_yaw_acceleration: bound of the change of the followed yaw rate [rad/s^2]; None: none.
+        hold_params: with ``idle = "stand"``, while the command set is the zero command the gait
+            keeps its parameters: an adaptive controller's gait-parameter deltas are checked but
+            not accumulated (its foot residuals still act). Off by default.
     """
 
     raibert_gain: float = 0.03
@@ -173,6 +176,7 @@ class CommandConfig:
     idle: str = "stand"
     max_acceleration: float | None = 2.0
     max_yaw_acceleration: float | None = 6.0
+    hold_params: bool = False
 
     def __post_init__(self) -> None:
         owner = "CommandConfig"
@@ -185,6 +189,14 @@ class CommandConfig:
                 raise ConfigError(owner, name, m, f"None or a finite number > 0 {unit}")
         if not isinstance(self.idle, str) or self.idle not in IDLE_MODES:
             raise ConfigError(owner, "idle", self.idle, f"one of {list(IDLE_MODES)}")
+        if not isinstance(self.hold_params, bool):
+            raise ConfigError(owner, "hold_params", self.hold_params, "True or False")
+
+    @property
+    def holds_params_standing(self) -> bool:
+        """Whether the gait keeps its parameters while the zero command is set (``hold_params``
+        with ``idle = "stand"``)."""
+        return self.hold_params and self.idle == "stand"
 
     def reach(self, robot: Robot, body_height: float) -> float:
         """The bound of the landing offset [m] for ``robot`` at ``body_height`` [m]."""

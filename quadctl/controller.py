@@ -433,12 +433,15 @@ class AdaptiveController(BaselineController):
 
         Args:
             param_deltas: (4,) increments in ``PARAM_NAMES`` order (units of each parameter), or
-                None; the sums are clamped to the ranges.
+                None; the sums are clamped to the ranges. Not accumulated while the zero command
+                is set, with ``CommandConfig.hold_params``.
             residuals: (4, 3) foot offsets in the body frame [m] (or a flat list of 12, leg-major),
                 or None; each component is clamped to ``[-residual_scale, residual_scale]``.
         """
         if param_deltas is not None:
             d = _finite_floats("param_deltas", param_deltas, (4,))
+        standing = self.command_config.holds_params_standing and self._command is not None and self._command.is_zero
+        if param_deltas is not None and not standing:
             p = self.params
             current = (p.step_height, p.step_length, p.cycle_time, p.body_height)
             values = [

@@ -329,8 +329,8 @@ def assert_commands_equal(scalars, batched):
         assert batched.gait_params(i) == c.params
 
 
-@pytest.mark.parametrize("idle", ["stand", "step"])
-def test_commanded_run_equals_scalar_controllers(robot, idle):
+@pytest.mark.parametrize(("idle", "hold_params"), [("stand", False), ("step", False), ("stand", True)])
+def test_commanded_run_equals_scalar_controllers(robot, idle, hold_params):
     """400 ticks, 8 environments of every pattern and several duty factors: random commands
     resampled mid-run (zeros, components at the range ends, cleared), measured velocities on some
     ticks, random actions, tilt and yaw, resets and pattern switches: bitwise equal throughout."""
@@ -346,7 +346,9 @@ def test_commanded_run_equals_scalar_controllers(robot, idle):
         GaitParams(pattern="bound", step_length=0.1),
         GaitParams(pattern="pace", duty_factor=0.55),
     ]
-    config = CommandConfig(idle=idle, raibert_gain=0.05, max_acceleration=3.0, max_yaw_acceleration=8.0)
+    config = CommandConfig(
+        idle=idle, raibert_gain=0.05, max_acceleration=3.0, max_yaw_acceleration=8.0, hold_params=hold_params
+    )
     scalars, batched = make_pair(robot, n, params, attitude_gain=0.6, heading_gain=0.3, command_config=config)
     ranges = CommandRanges()
     highs = np.array([ranges.vx[1], ranges.vy[1], ranges.yaw_rate[1]])
@@ -424,3 +426,30 @@ def test_batched_commands_are_checked_before_any_is_applied(robot):
     with pytest.raises(ConfigError, match="duty_factor"):
         c.set_pattern("walk", [0], duty_factor=1.0)
     assert c.patterns == ("trot",) * n
+
+
+@pytest.mark.parametrize("hold_params", [False, True])
+def test_hold_params_keeps_the_gait_parameters_under_the_zero_command_only(robot, hold_params):
+    """With CommandConfig.hold_params, gait-parameter deltas are not accumulated while the zero
+    command is set (the residuals still act); under any other command, and without a command,
+    they are; without it, always. Scalar and batched alike."""
+    config = CommandConfig(hold_params=hold_params)
+    scalars, batched = make_pair(robot, 3, [GaitParams()] * 3, command_config=config)
+    commands = np.array([[0.0, 0.0, 0.0], [0.3, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    for e in (0, 1):
+        scalars[e].set_command(*commands[e].tolist())
+    batched.set_command(commands[:2], [0, 1])  # environment 2 runs open loop
+    deltas = np.tile([0.0, 0.0, 0.0, -0.01], (3, 1))
+    residuals = np.full((3, 12), 0.004)
+    before = batched.params
+    for e, c in enumerate(scalars):
+        c.apply_action(deltas[e], residuals[e].reshape(4, 3))
+    batched.apply_action(deltas, residuals)
+    moved = (batched.params != before).any(axis=1)
+    assert moved.tolist() == [not hold_params, True, True]
+    for e, c in enumerate(scalars):
+        assert batched.gait_params(e) == c.params
+        np.testing.assert_array_equal(c.residuals.ravel(), residuals[e])
+    np.testing.assert_array_equal(batched.residuals.reshape(3, 12), residuals)
+    with pytest.raises(ActionError):  # the deltas are still checked while they are held
+        scalars[0].apply_action([np.nan, 0.0, 0.0, 0.0], None)

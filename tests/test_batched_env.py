@@ -128,7 +128,7 @@ def test_members_follow_commands_randomisation_and_pushes_as_single_environments
         observation="proprio",
         reward="tracking",
         reward_weights={"stand_still": -0.5, "stand_speed": -2.0},
-        commands=CommandSampling(resample_seconds=0.3, stand_probability=0.4),
+        commands=CommandSampling(resample_seconds=0.3, stand_probability=0.4, hold_params=True),
         randomization=Randomization(
             friction=(0.5, 1.2),
             link_mass=(0.9, 1.1),

@@ -157,3 +157,24 @@ def test_the_shipped_command_policy_tracks_forward_and_turning_commands():
         # Both commands are far from standing still (0.8 m/s; 1 rad/s): errors of a policy that
         # ignored them would be ~0.8 m/s and ~1 rad/s.
         assert s["rms_velocity_error"] < 0.25 and s["rms_yaw_rate_error"] < 0.4, (cmd, s)
+
+
+def test_evaluate_commands_writes_its_tables_with_and_without_hold_params(tmp_path):
+    """A small grid end to end: both controllers on both terrains, the zero-command trials, the
+    JSON record says whether the policy ran with hold_params (the gait keeps its parameters under
+    the zero command), which leaves every non-zero command's trial as it was."""
+    script = _script("evaluate_commands")
+    records = {}
+    for hold in (False, True):
+        out = tmp_path / str(hold)
+        argv = ["--grid", "2", "1", "2", "--seconds", "1.5", "--settle", "0.5", "--zero-trials", "2"]
+        argv += ["--json", str(out / "c.json"), "--table", str(out / "c.md"), "--plot", str(out / "c.png")]
+        assert script.main([*argv, *(["--hold-params"] if hold else [])]) == 0
+        records[hold] = json.loads((out / "c.json").read_text())
+        assert (out / "c.md").is_file() and (out / "c.png").is_file()
+    assert records[True]["hold_params"] and not records[False]["hold_params"]
+    for record in records.values():
+        assert set(record["zero_command"]) == set(record["results"])
+        assert all(z["trials"] == 2 for z in record["zero_command"].values())
+    # The grid has no zero command: hold_params changes none of its trials.
+    assert records[True]["results"] == records[False]["results"]

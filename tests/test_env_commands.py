@@ -325,3 +325,24 @@ def test_stand_speed_penalises_the_trunks_horizontal_speed_under_the_zero_comman
         seen[command] = info["reward/stand_speed"]
     assert seen[(0.0, 0.0, 0.0)] < -0.001  # random actions shake the trunk
     env.close()
+
+
+def test_hold_params_is_configured_in_the_environment_and_reaches_the_controller():
+    from quadctl.envs.command_sampling import CommandSampling
+
+    on = CommandSampling(hold_params=True)
+    assert CommandSampling.from_dict(on.to_dict()) == on
+    assert "hold_params" not in CommandSampling().to_dict()  # records without it stay as they were
+    with pytest.raises(ConfigError, match="hold_params"):
+        CommandSampling(hold_params="yes")
+    env = make_env(SMALL.replace(commands=on))
+    assert env.unwrapped.controller.command_config.hold_params
+    env.reset(seed=0, options={"command": (0.0, 0.0, 0.0)})
+    before = env.unwrapped.controller.params
+    for _ in range(10):
+        env.step(np.full(16, -1.0, dtype=np.float32))  # every delta at its most negative
+    assert env.unwrapped.controller.params == before  # told to stand, the gait keeps its parameters
+    env.reset(seed=0, options={"command": (0.3, 0.0, 0.0)})
+    env.step(np.full(16, -1.0, dtype=np.float32))
+    assert env.unwrapped.controller.params != before
+    env.close()

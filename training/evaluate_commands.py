@@ -8,7 +8,8 @@ simulated seconds on flat ground and one on held-out rough terrain (smooth bumps
 test seeds), with the command fixed for the trial (``reset(options={"command": ...})``), for:
 
 - ``Model-based``: the command-following gait alone (zero action, the environment's controller);
-- ``Learned``: the policy (--model) in its own environment.
+- ``Learned``: the policy (--model) in its own environment (``--hold-params``: with the
+  commands' ``hold_params`` on, so that under the zero command the gait keeps its parameters).
 
 Tracking errors are measured after a settle of ``--settle`` seconds (simulated time), at every
 policy step, on the trunk's velocity in the body frame against (vx, vy) and its yaw rate against
@@ -22,6 +23,7 @@ velocity error over (vx, yaw rate).
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -101,6 +103,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--zero-trials", type=nonnegative_int, default=10, help="zero-command trials per terrain (trunk drift)"
     )
+    p.add_argument(
+        "--hold-params",
+        action="store_true",
+        help="run the policy with its commands' hold_params on: under the zero command the gait keeps its "
+        "parameters (the policy's parameter deltas are ignored, its residuals act)",
+    )
     p.add_argument("--json", type=Path, default=Path("runs/commands.json"), help="where to write the results")
     p.add_argument("--table", type=Path, default=Path("runs/commands.md"), help="where to write the table")
     p.add_argument("--plot", type=Path, default=Path("runs/commands.png"), help="where to write the heat map")
@@ -113,6 +121,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.model is not None:
         trained = load_policy(args.model)
         policy, policy_env = trained.policy, trained.env
+        if args.hold_params:
+            policy_env = policy_env.replace(commands=dataclasses.replace(policy_env.commands, hold_params=True))
     commands = command_grid(base.commands.ranges, tuple(args.grid))
     seeds = list(split_seeds("test", max(len(commands), args.zero_trials)))
     terrains = {
@@ -186,6 +196,7 @@ def main(argv: list[str] | None = None) -> int:
         "seconds": args.seconds,
         "settle": args.settle,
         "window": args.window,
+        "hold_params": args.hold_params,
         "commands": commands,
     }
     write_json_atomic(args.json, {**meta, "results": results, "zero_command": zero})

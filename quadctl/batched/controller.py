@@ -315,7 +315,8 @@ class BatchedAdaptiveController:
 
         Args:
             param_deltas: (N, 4) increments in ``PARAM_NAMES`` order (units of each parameter), or
-                None; the sums are clamped to the ranges.
+                None; the sums are clamped to the ranges. Not accumulated for the environments
+                whose command set is the zero command, with ``CommandConfig.hold_params``.
             residuals: (N, 12) (leg-major) or (N, 4, 3) foot offsets in the body frame [m], or
                 None; each component is clamped to ``[-residual_scale, residual_scale]``.
         """
@@ -325,7 +326,11 @@ class BatchedAdaptiveController:
         if d is not None:
             v = self._params + d
             lo, hi = self._lo, self._hi
-            self._params = np.where(v < lo, lo, np.where(v > hi, hi, v))
+            v = np.where(v < lo, lo, np.where(v > hi, hi, v))
+            if self.command_config.holds_params_standing:
+                standing = self._has_command & (self._command == 0.0).all(axis=1)
+                v = np.where(standing[:, None], self._params, v)
+            self._params = v
         if r is not None:
             bound = self.residual_scale
             self._residuals = np.where(r < -bound, -bound, np.where(r > bound, bound, r))

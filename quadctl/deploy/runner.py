@@ -89,7 +89,11 @@ class DeployRunner:
         self.control_ticks = round(env.policy_dt / env.control_dt)
         ranges = self.scaling.ranges
         self.controller = AdaptiveController(
-            self.robot, params=env.gait, ranges=ranges, residual_scale=self.scaling.residual_scale
+            self.robot,
+            params=env.gait,
+            ranges=ranges,
+            residual_scale=self.scaling.residual_scale,
+            command_config=None if env.commands is None else env.commands.command_config(),
         )
         self.observation_layout = ObservationLayout(env, ranges)
         self.state = StateEstimate(self.robot, env.observation)

@@ -105,7 +105,12 @@ class BatchedWalkVecEnv(VecEnv):
         )
         self.ranges = self.scaling.ranges
         self.controller = BatchedAdaptiveController(
-            self.robot, n, params=config.gait, ranges=self.ranges, residual_scale=self.scaling.residual_scale
+            self.robot,
+            n,
+            params=config.gait,
+            ranges=self.ranges,
+            residual_scale=self.scaling.residual_scale,
+            command_config=None if config.commands is None else config.commands.command_config(),
         )
         self.weights = self.scaling.weights
         adapted = config.adapted_params

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from quadctl.commands import COMMAND_COMPONENTS, BodyCommand, CommandRanges
+from quadctl.commands import COMMAND_COMPONENTS, BodyCommand, CommandConfig, CommandRanges
 from quadctl.errors import ConfigError
 from quadctl.validation import require_float
 
@@ -33,12 +33,16 @@ class CommandSampling:
             0 draws no extra random number, so configurations without it replay unchanged.
         resample_seconds: mean interval between resamplings within an episode [s] (exponential);
             None: one command per episode.
+        hold_params: the controller's :attr:`quadctl.commands.CommandConfig.hold_params`: while
+            the zero command is in force the gait keeps its parameters (the policy's parameter
+            deltas are ignored; its foot residuals still act). Off by default.
     """
 
     ranges: CommandRanges = field(default_factory=CommandRanges)
     zero_probability: tuple[float, float, float] = (0.15, 0.5, 0.4)
     resample_seconds: float | None = 5.0
     stand_probability: float = 0.0
+    hold_params: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.ranges, CommandRanges):
@@ -56,6 +60,8 @@ class CommandSampling:
             "stand_probability",
             require_float("CommandSampling", "stand_probability", self.stand_probability, 0.0, 1.0),
         )
+        if not isinstance(self.hold_params, bool):
+            raise ConfigError("CommandSampling", "hold_params", self.hold_params, "true or false")
         if self.resample_seconds is not None:
             object.__setattr__(
                 self,
@@ -70,7 +76,13 @@ class CommandSampling:
             "zero_probability": list(self.zero_probability),
             "resample_seconds": self.resample_seconds,
             "stand_probability": self.stand_probability,
+            # Written only when on, so that the records of configurations without it stay as they were.
+            **({"hold_params": True} if self.hold_params else {}),
         }
+
+    def command_config(self) -> CommandConfig:
+        """The controllers' command-following settings this configuration asks for."""
+        return CommandConfig(hold_params=self.hold_params)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> CommandSampling:
@@ -78,9 +90,8 @@ class CommandSampling:
 
         if not isinstance(data, dict):
             raise ConfigError("EnvConfig", "commands", data, "a mapping of CommandSampling fields")
-        reject_unknown_fields(
-            "CommandSampling", ("ranges", "zero_probability", "resample_seconds", "stand_probability"), data
-        )
+        known = ("ranges", "zero_probability", "resample_seconds", "stand_probability", "hold_params")
+        reject_unknown_fields("CommandSampling", known, data)
         values = dict(data)
         if "ranges" in values:
             ranges = values["ranges"]

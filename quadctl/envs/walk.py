@@ -306,7 +306,11 @@ class QuadrupedWalkEnv(gym.Env):
             self.max_episode_steps = round(config.episode_seconds / self.dt_policy)
         self.ranges = self.scaling.ranges
         self.controller = AdaptiveController(
-            self.robot, params=config.gait, ranges=self.ranges, residual_scale=self.scaling.residual_scale
+            self.robot,
+            params=config.gait,
+            ranges=self.ranges,
+            residual_scale=self.scaling.residual_scale,
+            command_config=None if config.commands is None else config.commands.command_config(),
         )
         self.weights = self.scaling.weights
         self.render_mode = render_mode
