@@ -178,6 +178,16 @@ def test_config_validation_and_presets():
         assert isinstance(load_config(name), TrainConfig)
     go1 = load_config("go1")
     assert go1.env.robot == "go1" and go1.env.terrain.x_max == 40.0
+    # The experiments the README reports (training/experiments/*.yaml) load too: the command preset
+    # with one change each.
+    command = load_config("command")
+    stand = load_config(str(REPO_ROOT / "training/experiments/command_stand_speed.yaml"))
+    hold = load_config(str(REPO_ROOT / "training/experiments/command_hold_params.yaml"))
+    assert dict(stand.env.reward_weights) == {"stand_speed": -2.0} and not stand.env.commands.hold_params
+    assert hold.env.commands.hold_params and not hold.env.reward_weights
+    for experiment in (stand, hold):
+        assert experiment.seed == 1 and experiment.total_timesteps == command.total_timesteps
+        assert experiment.env.terrain == command.env.terrain and experiment.env.reward == command.env.reward
 
 
 SHIPPED = REPO_ROOT / "policies" / "adaptive_gait"
