@@ -403,7 +403,7 @@ class QuadrupedWalkEnv(gym.Env):
         w = self.weights
         if self.commands is not None:
             rot = self.sim.body_rotation()
-            core = proprio_rows(r.packed[None], rot[None])
+            core = proprio_row(r.packed, rot)[None]  # bitwise the batched rows (tests/test_properties.py)
             n_match = sum((c == 1.0) != s for c, s in zip(r.foot_contact.tolist(), swing.tolist(), strict=True))
             arrays = tracking_terms(
                 w,
