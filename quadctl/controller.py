@@ -1,8 +1,10 @@
 """The controllers users import: gait -> foot targets -> residuals -> QP IK -> joint targets.
 
 :class:`BaselineController` runs the hand-designed trot with fixed gait parameters.
-:class:`AdaptiveController` adds what a policy controls: gait-parameter deltas, accumulated and
-clamped to the robot's :class:`GaitRanges`, and per-leg foot residuals clamped to
+:class:`AdaptiveController` adds what a policy controls: the gait parameters, clamped to the
+robot's :class:`GaitRanges` (by default as per-step deltas that accumulate, the reference design;
+with ``param_action="offset"`` as offsets from the nominal parameters that replace the last ones,
+so nothing accumulates: :data:`PARAM_ACTIONS`), and per-leg foot residuals clamped to
 ``residual_scale``. Neither knows anything about the simulator: they take time steps and,
 optionally, the measured body roll and pitch, and return joint targets.
 
@@ -57,6 +59,12 @@ from quadctl.validation import is_number, require_float
 
 #: Default bound of each foot-residual component [m].
 DEFAULT_RESIDUAL_SCALE = 0.01
+#: How an adaptive action's gait-parameter entries act. ``"delta"`` (the reference design): an
+#: increment added to the parameters in force, accumulated step after step (a constant bias in the
+#: action walks the parameter to a range limit). ``"offset"``: the parameters are the nominal ones
+#: plus the entry, every step (the action is the parameters' offset, as a trajectory-generator
+#: modulating policy outputs them; a zero action is the nominal gait).
+PARAM_ACTIONS: tuple[str, ...] = ("delta", "offset")
 _TWO_PI = 2 * math.pi
 
 
@@ -387,6 +395,8 @@ class AdaptiveController(BaselineController):
 
     Args:
         residual_scale: bound of each residual component [m] (default 0.01).
+        param_action: how :meth:`apply_action`'s parameter entries act, ``"delta"`` or
+            ``"offset"`` (:data:`PARAM_ACTIONS`).
         Other arguments as :class:`BaselineController`.
     """
 
@@ -403,6 +413,7 @@ class AdaptiveController(BaselineController):
         *,
         command_ranges: CommandRanges | None = None,
         command_config: CommandConfig | None = None,
+        param_action: str = "delta",
     ) -> None:
         super().__init__(
             robot,
@@ -416,6 +427,9 @@ class AdaptiveController(BaselineController):
             command_config=command_config,
         )
         self.residual_scale = require_float("AdaptiveController", "residual_scale", residual_scale, 0.0, unit="m")
+        if param_action not in PARAM_ACTIONS:
+            raise ConfigError("AdaptiveController", "param_action", param_action, f"one of {list(PARAM_ACTIONS)}")
+        self.param_action = param_action
         self._residual_list = [0.0] * 12
         self._lo_list, self._hi_list = self.ranges.lows().tolist(), self.ranges.highs().tolist()
 
@@ -429,12 +443,13 @@ class AdaptiveController(BaselineController):
         self._residual_list = [0.0] * 12
 
     def apply_action(self, param_deltas: np.ndarray | None, residuals: np.ndarray | None) -> None:
-        """Accumulate gait-parameter deltas and set the foot residuals.
+        """Accumulate gait-parameter deltas (or set the offsets) and set the foot residuals.
 
         Args:
-            param_deltas: (4,) increments in ``PARAM_NAMES`` order (units of each parameter), or
-                None; the sums are clamped to the ranges. Not accumulated while the zero command
-                is set, with ``CommandConfig.hold_params``.
+            param_deltas: (4,) values in ``PARAM_NAMES`` order (units of each parameter), or None:
+                increments of the parameters in force (``param_action="delta"``) or offsets from
+                the nominal parameters (``"offset"``); the sums are clamped to the ranges. Not
+                applied while the zero command is set, with ``CommandConfig.hold_params``.
             residuals: (4, 3) foot offsets in the body frame [m] (or a flat list of 12, leg-major),
                 or None; each component is clamped to ``[-residual_scale, residual_scale]``.
         """
@@ -443,7 +458,8 @@ class AdaptiveController(BaselineController):
         standing = self.command_config.holds_params_standing and self._command is not None and self._command.is_zero
         if param_deltas is not None and not standing:
             p = self.params
-            current = (p.step_height, p.step_length, p.cycle_time, p.body_height)
+            base = self.nominal_params if self.param_action == "offset" else p
+            current = (base.step_height, base.step_length, base.cycle_time, base.body_height)
             values = [
                 lo if v < lo else hi if v > hi else v
                 for v, lo, hi in zip(map(add, current, d), self._lo_list, self._hi_list, strict=True)

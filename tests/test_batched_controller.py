@@ -226,6 +226,38 @@ def test_closed_form_steps_equal_the_scalar_closed_form(robot):
     assert 10 < n_none < n - 10
 
 
+def test_offset_run_equals_scalar_controllers(robot):
+    """param_action="offset": random offsets up to both ends of every range (half a range per unit,
+    as the environment scales them), with resets: states and outputs bitwise the scalar ones', and
+    the parameters are each environment's nominal ones plus the last offsets, clamped."""
+    rng = np.random.default_rng(3)
+    n = 4
+    params = [
+        GaitParams(),
+        GaitParams(cycle_time=0.3, step_length=0.1),
+        GaitParams(body_height=0.15, cycle_time=0.6),
+        GaitParams(step_height=0.03),
+    ]  # nominal values near each end of every range, so the offsets reach both
+    scalars, batched = make_pair(robot, n, params, param_action="offset")
+    ranges = GaitRanges()
+    lo, hi = ranges.lows(), ranges.highs()
+    half = 0.5 * (hi - lo)
+    nominal = np.array([p.as_array() for p in params])
+    seen_low, seen_high = np.zeros(4, bool), np.zeros(4, bool)
+    for t in range(120):
+        offsets = np.clip(rng.uniform(-1.2, 1.2, (n, 4)), -1, 1) * half
+        out = step_both(scalars, batched, offsets, rng.uniform(-1, 1, (n, 12)) * batched.residual_scale, None)
+        assert_states_equal(scalars, batched)
+        assert_bitwise(out.params, np.clip(nominal + offsets, lo, hi))
+        seen_low |= (out.params == lo).any(axis=0)
+        seen_high |= (out.params == hi).any(axis=0)
+        if t % 40 == 20:
+            env_reset(scalars, batched, [0, 2], rng)
+    assert seen_low.all() and seen_high.all()
+    with pytest.raises(ConfigError, match="param_action"):
+        BatchedAdaptiveController(robot, 2, param_action="absolute")
+
+
 def test_zero_action_and_body_rpy_none_stand_still_as_scalar(robot):
     """No levelling and no heading hold (gains 0), no actions: the plain trot, bitwise."""
     scalars, batched = make_pair(robot, 3, attitude_gain=0.0, heading_gain=0.0)

@@ -32,9 +32,12 @@ def _pair(config: EnvConfig, n: int, n_threads: int):
     return batched, single
 
 
-@pytest.mark.parametrize(("action", "n_threads"), [("adaptive", 2), ("residual", 1)])
-def test_members_step_bitwise_as_single_environments(action, n_threads):
-    config = CONFIG.replace(action=action)
+@pytest.mark.parametrize(
+    ("action", "param_action", "n_threads"),
+    [("adaptive", "delta", 2), ("residual", "delta", 1), ("adaptive", "offset", 2)],
+)
+def test_members_step_bitwise_as_single_environments(action, param_action, n_threads):
+    config = CONFIG.replace(action=action, param_action=param_action)
     batched, single = _pair(config, 5, n_threads)
     obs_b, obs_s = batched.reset(), single.reset()
     np.testing.assert_array_equal(obs_b, obs_s)

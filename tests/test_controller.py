@@ -33,6 +33,27 @@ def test_parameter_deltas_accumulate_and_clamp_to_ranges(robot):
     assert c.params == GaitParams()
 
 
+def test_parameter_offsets_replace_each_other_and_clamp_to_ranges(robot):
+    """param_action="offset": the parameters are the nominal ones plus the last offsets, clamped;
+    repeating an offset changes nothing (the same entries as deltas would walk to the limits)."""
+    nominal = GaitParams(step_length=0.09, cycle_time=0.3)
+    c = AdaptiveController(robot, params=nominal, param_action="offset")
+    ranges = GaitRanges()
+    offsets = [0.01, -0.02, 0.05, -0.01]
+    for _ in range(50):
+        c.apply_action(np.array(offsets), None)
+    n = nominal
+    expected = [n.step_height + 0.01, n.step_length - 0.02, n.cycle_time + 0.05, n.body_height - 0.01]
+    assert c.params.as_array().tolist() == expected  # bitwise: one sum each, no accumulation
+    c.apply_action(np.array([1.0, -1.0, 1.0, -1.0]), None)
+    assert (c.params.step_height, c.params.step_length) == (ranges.step_height.max, ranges.step_length.min)
+    assert (c.params.cycle_time, c.params.body_height) == (ranges.cycle_time.max, ranges.body_height.min)
+    c.apply_action(np.zeros(4), None)
+    assert c.params == nominal
+    with pytest.raises(ConfigError, match=r"param_action.*'delta', 'offset'"):
+        AdaptiveController(robot, param_action="absolute")
+
+
 def test_residuals_are_clamped_to_residual_scale(robot):
     c = AdaptiveController(robot, residual_scale=0.01)
     r = np.array([[0.05, -0.05, 0.002]] * 4)

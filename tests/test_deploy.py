@@ -86,11 +86,15 @@ def test_runner_matches_the_environment_step_by_step():
 
 
 @needs_shipped
-def test_runner_scales_out_of_range_actions_as_the_environment():
+@pytest.mark.parametrize("param_action", ["delta", "offset"])
+def test_runner_scales_out_of_range_actions_as_the_environment(param_action):
     """Actions beyond [-1, 1] (a policy other than the clipped ONNX graph) are clipped and scaled
-    exactly as the environment does: same gait parameters, bitwise."""
+    exactly as the environment does, with the parameter entries as deltas or as offsets: same
+    gait parameters, bitwise."""
     rng = np.random.default_rng(1)
-    runner = DeployRunner.from_directory(SHIPPED_POLICY)
+    shipped = DeployRunner.from_directory(SHIPPED_POLICY)
+    runner = DeployRunner(shipped.policy, shipped.env.replace(param_action=param_action), shipped.robot)
+    assert runner.controller.param_action == param_action
     runner.policy = lambda o: rng.uniform(-3.0, 3.0, 16).astype(np.float32)
     env = make_env(runner.env.for_trials(1.0, seeds=(10_000,)), robot=runner.robot)
     env.reset(seed=0, options={"randomize": True, "terrain_seed": 10_000})

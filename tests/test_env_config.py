@@ -32,8 +32,13 @@ FULL = EnvConfig(
 
 def test_round_trips_through_yaml_and_json():
     for dump, load in ((yaml.safe_dump, yaml.safe_load), (json.dumps, json.loads)):
-        for cfg in (EnvConfig(), FULL):
+        for cfg in (EnvConfig(), FULL, EnvConfig(param_action="offset")):
             assert EnvConfig.from_dict(load(dump(cfg.to_dict()))) == cfg
+    # param_action is written only when it is not the default (records made before it existed are
+    # bitwise those written now), and a record without it reads as the reference design's deltas.
+    assert "param_action" not in EnvConfig().to_dict()
+    assert EnvConfig(param_action="offset").to_dict()["param_action"] == "offset"
+    assert EnvConfig.from_dict(EnvConfig().to_dict()).param_action == "delta"
     # A contiguous pool is stored compactly and read back the same.
     cfg = EnvConfig(terrain=TerrainConfig(world=None, seeds=tuple(range(5, 205))))
     assert cfg.to_dict()["terrain"]["seeds"] == {"start": 5, "count": 200}
@@ -56,6 +61,8 @@ def test_control_dt_is_resolved_and_stored():
         ({"terrain": {"world": None, "seeds": {"start": 0, "cnt": 3}}}, r"cnt"),
         ({"action": "fly"}, r"unknown action mode 'fly'; valid: adaptive, residual"),
         ({"observation": "pixels"}, r"valid: reference, local"),
+        ({"param_action": "absolute"}, r"unknown param_action 'absolute'; valid: delta, offset"),
+        ({"action": "residual", "param_action": "offset"}, r"param_action = 'offset'.*'delta' with action 'residual'"),
         ({"reward": "fast"}, r"unknown reward set"),
         ({"reward_weights": {"speed": 1.0}}, r"unknown reward weight 'speed'"),
         ({"randomize": "False"}, r"randomize = 'False'.*true or false"),

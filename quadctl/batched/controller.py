@@ -29,7 +29,7 @@ from quadctl.batched.gait import BatchedTrotGait, checked_phase
 from quadctl.batched.ik import SCALAR_TAIL, BatchedIKResult, BatchedWholeLegIK
 from quadctl.batched.indexing import env_indices
 from quadctl.commands import BodyCommand, CommandConfig, CommandRanges
-from quadctl.controller import DEFAULT_RESIDUAL_SCALE
+from quadctl.controller import DEFAULT_RESIDUAL_SCALE, PARAM_ACTIONS
 from quadctl.errors import ActionError, ConfigError
 from quadctl.gait import GAIT_PATTERNS, PARAM_NAMES, GaitParams, GaitRanges
 from quadctl.ik import NV, IKConfig, QPBackend
@@ -106,6 +106,8 @@ class BatchedAdaptiveController:
         command_ranges: the commands :meth:`set_command` accepts; ``CommandRanges()`` when None.
         command_config: how the gaits follow a command; ``CommandConfig()`` when None (each
             environment's reach taken at its nominal body height).
+        param_action: how :meth:`apply_action`'s parameter entries act, ``"delta"`` or
+            ``"offset"`` (:data:`quadctl.controller.PARAM_ACTIONS`).
     """
 
     def __init__(
@@ -124,11 +126,15 @@ class BatchedAdaptiveController:
         *,
         command_ranges: CommandRanges | None = None,
         command_config: CommandConfig | None = None,
+        param_action: str = "delta",
     ) -> None:
         owner = "BatchedAdaptiveController"
         if not (isinstance(n_envs, (int, np.integer)) and n_envs >= 1):
             raise ConfigError(owner, "n_envs", n_envs, "integer >= 1")
         n = int(n_envs)
+        if param_action not in PARAM_ACTIONS:
+            raise ConfigError(owner, "param_action", param_action, f"one of {list(PARAM_ACTIONS)}")
+        self.param_action = param_action
         self.robot = robot
         self.n_envs = n
         self.ranges = ranges if ranges is not None else GaitRanges()
@@ -309,14 +315,17 @@ class BatchedAdaptiveController:
         self._ticked[ids] = False
 
     def apply_action(self, param_deltas: np.ndarray | None, residuals: np.ndarray | None) -> None:
-        """Accumulate gait-parameter deltas and set the foot residuals of every environment.
+        """Accumulate gait-parameter deltas (or set the offsets) and set the foot residuals of
+        every environment.
 
         Both are checked before either is applied.
 
         Args:
-            param_deltas: (N, 4) increments in ``PARAM_NAMES`` order (units of each parameter), or
-                None; the sums are clamped to the ranges. Not accumulated for the environments
-                whose command set is the zero command, with ``CommandConfig.hold_params``.
+            param_deltas: (N, 4) values in ``PARAM_NAMES`` order (units of each parameter), or
+                None: increments of the parameters in force (``param_action="delta"``) or offsets
+                from each environment's nominal parameters (``"offset"``); the sums are clamped to
+                the ranges. Not applied for the environments whose command set is the zero
+                command, with ``CommandConfig.hold_params``.
             residuals: (N, 12) (leg-major) or (N, 4, 3) foot offsets in the body frame [m], or
                 None; each component is clamped to ``[-residual_scale, residual_scale]``.
         """
@@ -324,7 +333,7 @@ class BatchedAdaptiveController:
         d = None if param_deltas is None else _action_array("param_deltas", param_deltas, (n, 4), (n, 4))
         r = None if residuals is None else _action_array("residuals", residuals, (n, NV), (n, 4, 3))
         if d is not None:
-            v = self._params + d
+            v = (self.nominal_params if self.param_action == "offset" else self._params) + d
             lo, hi = self._lo, self._hi
             v = np.where(v < lo, lo, np.where(v > hi, hi, v))
             if self.command_config.holds_params_standing:

@@ -6,9 +6,9 @@ per policy step and controller tick:
 1. on a policy tick (every ``policy_dt / control_dt`` ticks): the state from the measurements
    (:class:`~quadctl.deploy.state.StateEstimate`), the observation of the policy's layout
    (:class:`~quadctl.envs.walk.ObservationLayout`, the environment's own code), the ONNX policy's
-   action, clipped to [-1, 1] and scaled as the environment scales it (gait-parameter deltas by
-   :data:`~quadctl.envs.scaling.PARAM_DELTA_SCALES` (scaled to the robot), residuals by ``residual_scale``), applied to
-   the controller;
+   action, clipped to [-1, 1] and scaled as the environment scales it (gait-parameter entries by
+   :func:`~quadctl.envs.scaling.param_action_scales`: deltas or offsets as ``env.param_action``
+   says, scaled to the robot; residuals by ``residual_scale``), applied to the controller;
 2. the controller's tick (gait, residuals, attitude levelling and heading hold from the IMU's
    roll, pitch, yaw, QP IK): 12 joint targets.
 
@@ -94,6 +94,7 @@ class DeployRunner:
             ranges=ranges,
             residual_scale=self.scaling.residual_scale,
             command_config=None if env.commands is None else env.commands.command_config(),
+            param_action=env.param_action,
         )
         self.observation_layout = ObservationLayout(env, ranges)
         self.state = StateEstimate(self.robot, env.observation)

@@ -111,6 +111,7 @@ class BatchedWalkVecEnv(VecEnv):
             ranges=self.ranges,
             residual_scale=self.scaling.residual_scale,
             command_config=None if config.commands is None else config.commands.command_config(),
+            param_action=config.param_action,
         )
         self.weights = self.scaling.weights
         adapted = config.adapted_params

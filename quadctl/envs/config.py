@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from quadctl import paths
-from quadctl.controller import DEFAULT_RESIDUAL_SCALE
+from quadctl.controller import DEFAULT_RESIDUAL_SCALE, PARAM_ACTIONS
 from quadctl.envs.command_sampling import CommandSampling
 from quadctl.envs.curriculum import Curriculum
 from quadctl.envs.randomization import Randomization
@@ -227,6 +227,12 @@ class EnvConfig:
                                                        scale with it (:func:`robot_scaling`)
     ``action``            ``"adaptive"``               ``"adaptive"`` (4 gait-parameter deltas + 12
                                                        foot residuals) or ``"residual"`` (12 residuals)
+    ``param_action``      ``"delta"``                  how the adaptive action's 4 parameter entries
+                                                       act (``PARAM_ACTIONS``): ``"delta"``, per-step
+                                                       increments that accumulate (scaled by
+                                                       ``PARAM_DELTA_SCALES``), or ``"offset"``, the
+                                                       parameters' offset from ``gait`` each step
+                                                       (+-1 is half the parameter's range)
     ``observation``       ``"reference"``              layout: ``"reference"``, ``"local"`` or ``"proprio"``
     ``terrain``           world file ``"train"``       :class:`TerrainConfig`
     ``gait``              None (robot defaults)        nominal :class:`~quadctl.gait.GaitParams`
@@ -254,6 +260,7 @@ class EnvConfig:
 
     robot: str = "quadctl"
     action: str = "adaptive"
+    param_action: str = "delta"
     observation: str = "reference"
     terrain: TerrainConfig = field(default_factory=TerrainConfig)
     gait: GaitParams | None = None
@@ -275,6 +282,9 @@ class EnvConfig:
         set_ = object.__setattr__
         require_choice("robot", self.robot, BUILTIN_SPECS)
         require_choice("action mode", self.action, ACTION_MODES)
+        require_choice("param_action", self.param_action, PARAM_ACTIONS)
+        if self.param_action != "delta" and not ACTION_MODES[self.action]:
+            raise ConfigError(owner, "param_action", self.param_action, f"'delta' with action {self.action!r}")
         require_choice("observation", self.observation, OBSERVATIONS)
         if not isinstance(self.terrain, TerrainConfig):
             raise ConfigError(owner, "terrain", self.terrain, "a TerrainConfig")
@@ -392,10 +402,13 @@ class EnvConfig:
 
     # ------------------------------------------------------------------ (de)serialisation
     def to_dict(self) -> dict[str, Any]:
-        """Plain types only (YAML and JSON), read back by :meth:`from_dict`."""
+        """Plain types only (YAML and JSON), read back by :meth:`from_dict` (``param_action`` only
+        when it is not the default ``"delta"``)."""
         d: dict[str, Any] = {}
         for f in fields(self):
             value = getattr(self, f.name)
+            if f.name == "param_action" and value == "delta":
+                continue  # the default, written only when it is not: records made before it stay bitwise
             if f.name == "terrain":
                 value = value.to_dict()
             elif f.name == "gait":

@@ -37,8 +37,9 @@ class EnvScaling(NamedTuple):
 
     Attributes:
         ranges: the gait-parameter ranges (:meth:`GaitRanges.for_robot`).
-        delta_scales: per-step scale of each gait-parameter delta (height-like ones with the hip
-            height, the step length with the reach, the cycle time with ``sqrt(h)``).
+        delta_scales: value of each gait parameter's action entry per unit (:func:`param_action_scales`):
+            per-step deltas, height-like ones with the hip height, the step length with the
+            reach, the cycle time with ``sqrt(h)``; or offsets, half the robot's range.
         residual_scale: foot residual per unit action [m] (``EnvConfig.residual_scale`` times the
             reach ratio).
         weights: the reward weights (forward and lateral terms per unit of scaled speed, the
@@ -65,6 +66,15 @@ def env_robot(config: EnvConfig, robot: Robot | None, owner: str) -> Robot:
     return robot
 
 
+def param_action_scales(config: EnvConfig, ranges: GaitRanges, factors: dict[str, float]) -> dict[str, float]:
+    """Each gait parameter's value per unit of its action entry: ``PARAM_DELTA_SCALES`` times the
+    robot's factor per step (``param_action="delta"``), or half the parameter's range (``"offset"``:
+    an entry of +-1 reaches half the range away from the nominal gait)."""
+    if config.param_action == "offset":
+        return {name: 0.5 * (getattr(ranges, name).max - getattr(ranges, name).min) for name in PARAM_DELTA_SCALES}
+    return {name: PARAM_DELTA_SCALES[name] * factors[name] for name in PARAM_DELTA_SCALES}
+
+
 def robot_scaling(config: EnvConfig, robot: Robot) -> EnvScaling:
     """The numbers of ``config``'s environment on ``robot`` (see the module docstring)."""
     s = robot.scale
@@ -76,9 +86,10 @@ def robot_scaling(config: EnvConfig, robot: Robot) -> EnvScaling:
         lateral=w.lateral / s.speed,
         forward_cap=None if w.forward_cap is None else w.forward_cap * s.speed,
     )
+    ranges = GaitRanges.for_robot(robot)
     return EnvScaling(
-        ranges=GaitRanges.for_robot(robot),
-        delta_scales={name: PARAM_DELTA_SCALES[name] * factors[name] for name in PARAM_DELTA_SCALES},
+        ranges=ranges,
+        delta_scales=param_action_scales(config, ranges, factors),
         residual_scale=config.residual_scale * s.reach,
         weights=weights,
         start_offset=START_OFFSET * s.reach,

@@ -10,10 +10,12 @@ controller and policy 20 ms (50 Hz). The controller at 50 Hz walks as well as at
 speed and tilt over 17 s trials) at half the IK cost. ``policy_dt = control_dt = physics_dt``
 gives the reference's mode of one action per physics step.
 
-Action (``action_dim``), in [-1, 1], clipped: the deltas of the adapted gait parameters
-(``EnvConfig.adapted_params``: all four for ``action="adaptive"``, none for ``"residual"``),
-scaled per policy step by :data:`PARAM_DELTA_SCALES`, accumulated and clamped to the robot's
-ranges; then 12 foot offsets (legs FL, FR, RL, RR; x, y, z in the body frame) scaled by
+Action (``action_dim``), in [-1, 1], clipped: the entries of the adapted gait parameters
+(``EnvConfig.adapted_params``: all four for ``action="adaptive"``, none for ``"residual"``):
+with ``param_action="delta"`` (the reference design) deltas scaled per policy step by
+:data:`PARAM_DELTA_SCALES`, accumulated and clamped to the robot's ranges; with ``"offset"`` the
+parameters' offsets from the nominal gait, +-1 being half of each range, clamped to it (nothing
+accumulates); then 12 foot offsets (legs FL, FR, RL, RR; x, y, z in the body frame) scaled by
 ``residual_scale``.
 
 Observation layouts (``observation``):
@@ -311,6 +313,7 @@ class QuadrupedWalkEnv(gym.Env):
             ranges=self.ranges,
             residual_scale=self.scaling.residual_scale,
             command_config=None if config.commands is None else config.commands.command_config(),
+            param_action=config.param_action,
         )
         self.weights = self.scaling.weights
         self.render_mode = render_mode
