@@ -93,6 +93,8 @@ def test_evaluate_perturbations_rows_each_condition_against_its_nominal(tmp_path
 
     from conftest import REPO_ROOT, load_script
 
+    from quadctl.errors import UsageError
+
     script = load_script("training/evaluate_perturbations.py")
     out = tmp_path / "p.json"
     argv = [
@@ -103,18 +105,30 @@ def test_evaluate_perturbations_rows_each_condition_against_its_nominal(tmp_path
     assert script.main(argv) == 0
     record = json.loads(out.read_text())
     rows = {(r["controller"], r["terrain"]): r for r in record["rows"]}
-    assert set(rows) == {(c, k) for c in ("Deployable RL", "Baseline") for k in ("nominal", "latency 40 ms")}
+    controllers = ("Deployable RL", "Baseline", "Tuned fixed gait")
+    assert set(rows) == {(c, k) for c in controllers for k in ("nominal", "latency 40 ms")}
     assert record["terrain_seeds"] == [20_000, 20_001]  # test seeds
+    assert record["course_x_max"] == 25.0  # one course for every row, longer than the policies' 14 m
+    # The tuned fixed gait is the searched gait of the level (4 by default), not the default gait.
+    assert record["tuned_gait"] == str(REPO_ROOT / "gaits" / "search" / "bumps_L4.yaml")
+    assert rows[("Tuned fixed gait", "nominal")]["distance_mean"] != rows[("Baseline", "nominal")]["distance_mean"]
     assert record["conditions"]["latency 40 ms"]["latency_steps"] == [2, 2]
     # The latency delays the policy's action (the controller's joint targets are not delayed): the
     # policy's row changes, the baseline's (always the zero action) cannot.
     assert (
         rows[("Deployable RL", "latency 40 ms")]["distance_mean"] != rows[("Deployable RL", "nominal")]["distance_mean"]
     )
-    assert rows[("Baseline", "latency 40 ms")]["distance_mean"] == rows[("Baseline", "nominal")]["distance_mean"]
-    for controller in ("Deployable RL", "Baseline"):
+    for fixed in ("Baseline", "Tuned fixed gait"):
+        assert rows[(fixed, "latency 40 ms")]["distance_mean"] == rows[(fixed, "nominal")]["distance_mean"]
+    for controller in controllers:
         nominal, late = rows[(controller, "nominal")], rows[(controller, "latency 40 ms")]
         share = record["share_of_nominal"]
         assert share[f"{controller} | nominal"] == pytest.approx(1.0)
         assert share[f"{controller} | latency 40 ms"] == pytest.approx(late["distance_mean"] / nominal["distance_mean"])
     assert "| Baseline | latency 40 ms |" in (tmp_path / "p.md").read_text()
+    # --tuned-gait: 'none' drops the rows; a missing file is a usage error before anything runs.
+    argv[argv.index("--conditions") + 1] = "nominal"
+    assert script.main([*argv, "--tuned-gait", "none", "--no-baseline"]) == 0
+    assert {r["controller"] for r in json.loads(out.read_text())["rows"]} == {"Deployable RL"}
+    with pytest.raises(UsageError, match=r"--tuned-gait.*no such file"):
+        script.main.__wrapped__([*argv, "--tuned-gait", str(tmp_path / "missing.yaml")])
