@@ -238,6 +238,39 @@ def test_perturbation_set_names_each_condition_and_all_together():
         assert getattr(together, changed[0]) == getattr(r, changed[0])
 
 
+def test_hardest_is_the_hard_corner_of_the_ranges_and_stays_inside_them():
+    box = Randomization(
+        friction=(0.35, 1.25),
+        link_mass=(0.9, 1.1),
+        trunk_mass=(0.0, 0.25),
+        com_offset=0.02,
+        servo_gain=(0.75, 1.15),
+        torque_limit=(0.85, 1.1),
+        latency_steps=(0, 2),
+        obs_noise=1.0,
+        push_interval=3.5,
+        push_speed=(0.0, 0.45),
+    )
+    corner = box.hardest()
+    assert corner == Randomization(
+        friction=(0.35, 0.35),
+        link_mass=(1.1, 1.1),
+        trunk_mass=(0.25, 0.25),
+        com_offset=0.02,
+        servo_gain=(0.75, 0.75),
+        torque_limit=(0.85, 0.85),
+        latency_steps=(2, 2),
+        obs_noise=1.0,
+        push_interval=3.5,
+        push_speed=(0.45, 0.45),
+    )
+    assert corner.hardest() == corner and Randomization().hardest() == Randomization()
+    # Inside the training box, unlike the test conditions (friction x0.3, kp x0.7, trunk +30 %).
+    everything = PERTURBATIONS["all together"]
+    assert corner.friction[0] > everything.friction[0] and corner.servo_gain[0] > everything.servo_gain[0]
+    assert corner.trunk_mass[0] < everything.trunk_mass[0]
+
+
 def test_step_before_reset_is_a_typed_error():
     env = make_env(SMALL)
     with pytest.raises(ActionError, match="reset"):

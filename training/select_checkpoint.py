@@ -8,8 +8,13 @@ from its pickle-free ``policy/`` directory on ``--trials`` validation terrains (
 from ``--seed-start``, default 10000: never trained on, and disjoint from the test seeds that
 ``training/evaluate.py`` uses; see quadctl.splits), ``--seconds`` simulated seconds each, with
 perturbed starts; a run trained under a curriculum, on each of its kinds at the middle level (the
-falls summed, the distance averaged over the kinds). The rule: fewest falls, then the largest mean
-distance. A policy trained with
+falls summed, the distance averaged over the kinds). The trials run in the run's own environment,
+its training randomisation included. The rule: fewest falls, then the largest mean distance.
+``--corner`` (a randomised run): the same trials are also run at the hard corner of the training
+randomisation (``Randomization.hardest``: lowest friction, servo gain and torque limit, highest
+masses, latency and push speed, all at once), and the rule becomes fewest falls in both sets, then
+the largest mean distance at the corner: for a policy meant for a robot, what it keeps at the worst
+of what it was trained for, rather than its top speed. A policy trained with
 velocity commands (``env.commands`` set) is ranked by how it follows them instead: a grid of
 3 x 3 x 3 commands over its command box (quadctl.command_tracking), each held for ``--seconds`` on
 a validation terrain of its training kind and level (the grid's commands cycle over the
@@ -30,7 +35,7 @@ chosen checkpoint's pickle-free policy to ``DIR/policy/`` and, for SB3 users, co
 to ``DIR/final_model.zip`` and ``DIR/vec_normalize.pkl``, with ``DIR/selection.json`` and the run's
 records beside them; the exported ``command.txt`` holds the training command and then this one.
 ``--reuse`` takes the rows of an existing ``RUN/selection.json`` (same seeds and trial length and,
-for a command run, the same rule) instead of evaluating again.
+for a command run or ``--corner``, the same rule) instead of evaluating again.
 
 Checkpoints written before the pickle-free format have no ``policy/``: ``--trust-pickle`` converts
 their SB3 files (into a temporary directory; the checkpoints stay as they are), which unpickles
@@ -88,9 +93,23 @@ TRACKING_RULE = (
 )
 
 
+#: The rule a selection.json records: the default one, and ``--corner``'s.
+DISTANCE_RULE = "fewest falls, then largest mean distance, then later step"
+CORNER_RULE = (
+    "fewest falls under the training randomisation and at its hard corner together, then largest mean "
+    "distance at the corner, then later step"
+)
+
+
 def choose(rows: list[dict]) -> dict:
     """The selection rule: fewest falls, then the largest mean distance, then the later step."""
     return min(rows, key=lambda r: (r["falls"], -r["distance_mean"], -r["step"]))
+
+
+def choose_corner(rows: list[dict]) -> dict:
+    """``--corner``'s rule: fewest falls in both trial sets, then the largest mean distance at the
+    hard corner of the training randomisation, then the later step."""
+    return min(rows, key=lambda r: (r["falls"] + r["corner"]["falls"], -r["corner"]["distance_mean"], -r["step"]))
 
 
 def choose_tracking(rows: list[dict]) -> dict:
@@ -195,6 +214,12 @@ def main(argv: list[str] | None = None) -> int:
         "--reuse", action="store_true", help="take the rows of an existing RUN/selection.json (same settings)"
     )
     p.add_argument(
+        "--corner",
+        action="store_true",
+        help="for a randomised run: also validate at the hard corner of its randomisation "
+        "(Randomization.hardest) and rank by it (fewest falls in both, then distance at the corner)",
+    )
+    p.add_argument(
         "--trust-pickle",
         action="store_true",
         help="convert checkpoints that have no policy/ from their SB3 pickles (executes code from them: "
@@ -210,6 +235,10 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
 
     config = read_run_config(args.run_dir)
+    tracking = config.env.commands is not None
+    if args.corner and (config.env.randomization is None or tracking or config.env.terrain.curriculum is not None):
+        p.error("--corner needs a run trained under randomisation, without commands or a curriculum")
+    rule = TRACKING_RULE if tracking else CORNER_RULE if args.corner else DISTANCE_RULE
     seeds = list(range(args.seed_start, args.seed_start + args.trials))
     check_split("select_checkpoint.py", "--seed-start", seeds, "validation")
     ckpts = list_checkpoints(args.run_dir)
@@ -219,7 +248,7 @@ def main(argv: list[str] | None = None) -> int:
         same = (record["validation_terrain_seeds"], record["seconds"]) == (seeds, args.seconds)
         if not same:
             p.error(f"{previous} was made with other validation seeds or trial length; run without --reuse")
-        if config.env.commands is not None and record["rule"] != TRACKING_RULE:
+        if record["rule"] != rule and (tracking or args.corner):
             p.error(f"{previous} was ranked by another rule ({record['rule']!r}); run without --reuse")
         rows = [r for r in record["rows"] if r["step"] >= args.min_step]
         for r in rows:
@@ -236,7 +265,6 @@ def main(argv: list[str] | None = None) -> int:
     for source in sources:  # the run's config.yaml must fit every checkpoint's network
         data = read_policy_dir(source / POLICY_DIR)
         check_policy_env(data, config.env, args.run_dir / CONFIG_FILE, source / POLICY_DIR)
-    tracking = config.env.commands is not None
     if todo and tracking:
         for ckpt, source in zip(todo, sources, strict=True):
             row = tracking_row(config.env, source, seeds, args.seconds)
@@ -255,6 +283,9 @@ def main(argv: list[str] | None = None) -> int:
         specs = trial_specs(seeds, len(seeds), RESET_SEED_START)
         executor = make_executor(args.ray)
         per_env = [validate_checkpoints(env, sources, specs, args.seconds, executor) for _, env in envs]
+        if args.corner:  # one env (no curriculum): the same trials at the randomisation's hard corner
+            corner_env = envs[0][1].replace(randomization=config.env.randomization.hardest())
+            corner = validate_checkpoints(corner_env, sources, specs, args.seconds, executor)
         for i, ckpt in enumerate(todo):
             if len(envs) == 1:
                 row = asdict(per_env[0][i])
@@ -268,19 +299,26 @@ def main(argv: list[str] | None = None) -> int:
                     "distance_min": min(r["distance_min"] for r in parts.values()),
                     "per_terrain": parts,
                 }
+            if args.corner:
+                row["corner"] = asdict(corner[i])
             rows.append({"checkpoint": ckpt.name, "step": steps[ckpt], **row})
+            at_corner = (
+                f"; corner {row['corner']['distance_mean']:6.2f} m, falls {row['corner']['falls']}"
+                if args.corner
+                else ""
+            )
             print(
                 f"{ckpt.name}: distance {row['distance_mean']:6.2f} +- {row['distance_std']:5.2f} m, "
-                f"min {row['distance_min']:6.2f}, falls {row['falls']}/{row['trials']}",
+                f"min {row['distance_min']:6.2f}, falls {row['falls']}/{row['trials']}{at_corner}",
                 flush=True,
             )
     if not rows:
         raise CheckpointError(
             args.run_dir / "checkpoints", f"no complete checkpoint at or after step {args.min_step} to select from"
         )
-    best = choose_tracking(rows) if tracking else choose(rows)
+    best = choose_tracking(rows) if tracking else choose_corner(rows) if args.corner else choose(rows)
     record = {
-        "rule": TRACKING_RULE if tracking else "fewest falls, then largest mean distance, then later step",
+        "rule": rule,
         "validation_terrain_seeds": seeds,
         "seconds": args.seconds,
         "terrain_level": config.env.terrain.level,
@@ -293,6 +331,11 @@ def main(argv: list[str] | None = None) -> int:
         figure = (
             f"falls {best['falls']} + {best['stand_falls']} standing, zero command at most "
             f"{best['stand_displacement_max'] * 100:.1f} cm, score {best['tracking_score']:.2f}"
+        )
+    elif args.corner:
+        figure = (
+            f"falls {best['falls']} + {best['corner']['falls']} at the corner, distance "
+            f"{best['distance_mean']:.2f} m, at the corner {best['corner']['distance_mean']:.2f} m"
         )
     else:
         figure = f"falls {best['falls']}, distance {best['distance_mean']:.2f} m"

@@ -21,7 +21,7 @@ A range ``(a, a)`` fixes a value: the perturbation tests of a deployable policy 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import Any, NamedTuple
 
 import mujoco
@@ -98,6 +98,24 @@ class Randomization:
             set_(self, "push_interval", require_float(o, "push_interval", self.push_interval, 0.0, low_open=True))
         set_(self, "push_speed", _range(o, "push_speed", self.push_speed, 0.0, 10.0))
         set_(self, "push_lateral", require_bool(o, "push_lateral", self.push_lateral))
+
+    def hardest(self) -> Randomization:
+        """The hard corner of these ranges, as single values: feet friction, servo gain and
+        torque limit at their low ends; link and trunk mass, latency and push speed at their high
+        ends. The centre-of-mass shift, observation noise and the pushes' timing and direction
+        are drawn as configured. What a policy trained under these ranges meets at their worst
+        (a validation condition derived from the training box, not a test condition)."""
+        low, high = (lambda r: (r[0], r[0])), (lambda r: (r[1], r[1]))
+        return replace(
+            self,
+            friction=low(self.friction),
+            link_mass=high(self.link_mass),
+            trunk_mass=high(self.trunk_mass),
+            servo_gain=low(self.servo_gain),
+            torque_limit=low(self.torque_limit),
+            latency_steps=high(self.latency_steps),
+            push_speed=high(self.push_speed),
+        )
 
     def to_dict(self) -> dict[str, Any]:
         return {f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v) for f in fields(self)}
