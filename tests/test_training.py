@@ -188,6 +188,17 @@ def test_config_validation_and_presets():
     for experiment in (stand, hold):
         assert experiment.seed == 1 and experiment.total_timesteps == command.total_timesteps
         assert experiment.env.terrain == command.env.terrain and experiment.env.reward == command.env.reward
+    # The deployable preset is the shipped deployable policy's recipe: offsets over the searched gait.
+    deployable = load_config("deployable")
+    from quadctl.gait import PARAM_NAMES, load_gait
+
+    searched = load_gait(REPO_ROOT / "gaits" / "search" / "bumps_L4.yaml")
+    assert deployable.env.param_action == "offset"
+    assert [getattr(deployable.env.gait, n) for n in PARAM_NAMES] == [getattr(searched, n) for n in PARAM_NAMES]
+    shipped = REPO_ROOT / "policies" / "deployable"
+    if (shipped / "policy" / "env.json").is_file():
+        assert read_run_config(shipped) == deployable  # the run's whole configuration
+        assert load_policy(shipped).env == deployable.env
 
 
 SHIPPED = REPO_ROOT / "policies" / "adaptive_gait"
@@ -225,6 +236,65 @@ def test_checkpoint_selection_rule():
         {"step": 4, "falls": 0, "distance_mean": 25.0},
     ]
     assert choose(rows)["step"] == 4  # fewest falls, then distance, then the later step
+    # --corner: falls in both trial sets count, then the distance at the corner decides.
+    corner = _script("select_checkpoint").choose_corner
+    rows = [
+        {"step": 1, "falls": 0, "distance_mean": 20.0, "corner": {"falls": 0, "distance_mean": 9.0}},
+        {"step": 2, "falls": 0, "distance_mean": 15.0, "corner": {"falls": 0, "distance_mean": 12.0}},
+        {"step": 3, "falls": 0, "distance_mean": 18.0, "corner": {"falls": 1, "distance_mean": 14.0}},
+    ]
+    assert choose(rows)["step"] == 1 and corner(rows)["step"] == 2
+
+
+def test_corner_selection_validates_at_the_hard_corner_of_the_training_randomisation(tmp_path):
+    from quadctl.envs.randomization import Randomization
+    from quadctl.errors import UsageError
+
+    box = Randomization(friction=(0.4, 1.2), servo_gain=(0.7, 1.1), latency_steps=(0, 2), obs_noise=1.0)
+    env = EnvConfig(
+        observation="proprio",
+        terrain=TerrainConfig(world=None, level=2, seeds=(0, 1)),
+        episode_seconds=2.0,
+        randomize=True,
+        randomization=box,
+    )
+    config = TrainConfig(
+        env=env,
+        total_timesteps=1024,
+        n_envs=2,
+        n_steps=256,
+        batch_size=256,
+        n_epochs=1,
+        checkpoint_every=512,
+        eval_every=1024,
+        eval_terrain_seeds=(10_000,),
+        eval_seconds=1.0,
+        net_arch=(16, 16),
+    )
+    run_dir = tmp_path / "run"
+    train(config, run_dir, progress_bar=False)
+    select = _script("select_checkpoint")
+    argv = [str(run_dir), "--trials", "2", "--seconds", "1.0"]
+    assert select.main(argv) == 0  # the default rule first: its record cannot be reused with --corner
+    with pytest.raises(UsageError, match="ranked by another rule"):
+        select.main.__wrapped__([*argv, "--corner", "--reuse"])
+    assert select.main([*argv, "--corner"]) == 0
+    record = json.loads((run_dir / "selection.json").read_text())
+    assert record["rule"] == select.CORNER_RULE
+    assert record["chosen"] == select.choose_corner(record["rows"])
+    for row in record["rows"]:
+        assert row["corner"]["trials"] == row["trials"] == 2
+        assert row["corner"]["distance_mean"] != row["distance_mean"]  # other trials: friction 0.4, kp 0.7, 40 ms
+    assert select.main([*argv, "--corner", "--reuse"]) == 0
+    assert json.loads((run_dir / "selection.json").read_text()) == record
+
+
+def test_corner_selection_needs_a_randomised_run(tiny_run):
+    from quadctl.errors import UsageError
+
+    run_dir, _, _ = tiny_run
+    with pytest.raises(UsageError, match="--corner needs a run trained under randomisation"):
+        _script("select_checkpoint").main.__wrapped__([str(run_dir), "--trials", "2", "--corner"])
 
 
 def test_checkpoint_selection_evaluates_every_checkpoint_and_exports(tiny_run, tmp_path):

@@ -1,6 +1,7 @@
 env:
   robot: quadctl
   action: adaptive
+  param_action: offset
   observation: proprio
   terrain:
     world: null
@@ -10,16 +11,23 @@ env:
       start: 0
       count: 200
     x_min: -1.0
-    x_max: 13.0
+    x_max: 21.0
     half_width: 1.5
     resolution: 0.025
     pad: 0.0
     finish: null
     curriculum: null
-  gait: null
+  gait:
+    step_height: 0.06950929763913338
+    step_length: 0.09413447797840266
+    cycle_time: 0.24
+    body_height: 0.19412548840006533
+    duty_factor: 0.5
+    pattern: trot
   residual_scale: 0.01
   reward: robust
-  reward_weights: {}
+  reward_weights:
+    forward_cap: 0.7
   policy_dt: 0.02
   control_dt: 0.02
   physics_dt: null
@@ -30,17 +38,17 @@ env:
   commands: null
   randomization:
     friction:
-    - 0.4
+    - 0.35
     - 1.25
     link_mass:
     - 0.9
     - 1.1
     trunk_mass:
     - 0.0
-    - 0.2
+    - 0.25
     com_offset: 0.02
     servo_gain:
-    - 0.8
+    - 0.75
     - 1.15
     torque_limit:
     - 0.85
@@ -49,16 +57,16 @@ env:
     - 0
     - 2
     obs_noise: 1.0
-    push_interval: 4.0
+    push_interval: 3.5
     push_speed:
     - 0.0
-    - 0.4
+    - 0.45
     push_lateral: false
 total_timesteps: 4000000
 seed: 0
 n_envs: 128
 vec_env: batched
-threads: 1
+threads: null
 learning_rate: 0.0003
 n_steps: 16
 batch_size: 512
@@ -70,7 +78,7 @@ ent_coef: 0.0
 net_arch:
 - 128
 - 128
-log_std_init: -0.5
+log_std_init: -2.0
 checkpoint_every: 200000
 eval_every: 200000
 eval_terrain_seeds:
