@@ -4,7 +4,7 @@ Every figure is the median of ``--repeats`` runs, and the speeds are also given 
 a reference measured in the same process (the closed-form IK, raw ``mj_step`` replaying the same
 controls on the same world), because the machines are shared and noisy.
 
-    python benchmarks/bench.py [--repeats 7] [--sections ik,env,training] [--json benchmarks/results/bench.json]
+    python benchmarks/bench.py [--repeats 7] [--sections ik,env,training,deploy] [--json benchmarks/results/bench.json]
 
 Figures:
     ik_us_per_tick            QP IK (default IKConfig: closed-form QP solutions where no bound is
@@ -42,6 +42,14 @@ Training throughput (section ``training``), side by side in one run:
     batched_vs_raw_ratio      batched_sim_s_per_wall_s / batched_raw_sim_s_per_wall_s
     batched_vs_raw_ratio_uniform, batched_vs_raw_ratio_zero  the same under uniform random actions
                               (the IK's worst case: many bounded QPs) and zero actions (the trot)
+
+The robot runner (section ``deploy``; ``benchmarks/deploy_bench.py`` measures the same for any
+policy, with its import of torch checked):
+    deploy_us_per_step        one 50 Hz step of quadctl.deploy's runner with the shipped deployable
+                              policy (``--deploy-policy``): measurement -> observation -> ONNX
+                              policy -> controller -> joint targets, over a recorded walk
+    deploy_policy_us_per_step, deploy_controller_us_per_step  its ONNX policy, and the controller
+                              alone on the same ticks (reference)
 """
 
 from __future__ import annotations
@@ -252,7 +260,8 @@ def ppo_speed(preset: str, steps: int, **overrides) -> float:
     return (model.num_timesteps - per_rollout) / wall
 
 
-SECTIONS = ("ik", "env", "training")
+SECTIONS = ("ik", "env", "training", "deploy")
+REPO = Path(__file__).resolve().parent.parent
 
 
 @command
@@ -263,6 +272,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seconds", type=positive_float, default=20.0, help="simulated seconds per speed repeat")
     p.add_argument("--ppo-steps", type=positive_int, default=16_384, help="timed PPO environment steps per repeat")
     p.add_argument("--sections", default=",".join(SECTIONS), help=f"comma-separated subset of {', '.join(SECTIONS)}")
+    p.add_argument(
+        "--deploy-policy",
+        type=Path,
+        default=REPO / "policies" / "deployable" / "policy",
+        help="policy directory (with policy.onnx) of the deploy section",
+    )
     p.add_argument(
         "--json", type=Path, default=Path("benchmarks/results/bench.json"), help="where to write the figures"
     )
@@ -337,6 +352,14 @@ def main(argv: list[str] | None = None) -> int:
             flush=True,
         )
     result: dict = {k: (max(v) if k.endswith("max_err_m") else statistics.median(v)) for k, v in runs.items()}
+    if "deploy" in sections:  # its own medians of --repeats runs of 400 recorded steps
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from deploy_bench import deploy_figures
+
+        deploy = deploy_figures(args.deploy_policy, args.repeats, 400)
+        deploy_runs = deploy.pop("runs")
+        result.update(deploy, deploy_policy=str(args.deploy_policy), deploy_runs=deploy_runs)
+        print("deploy: " + ", ".join(f"{k}={v:.4g}" for k, v in deploy.items()), flush=True)
     result["repeats"] = args.repeats
     result["sections"] = sections
     result["runs"] = runs

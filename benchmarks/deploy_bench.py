@@ -80,6 +80,45 @@ def median_us(fn, items) -> float:
     return 1e6 * statistics.median(times)
 
 
+def deploy_figures(policy: Path, repeats: int, steps: int) -> dict:
+    """The runner's figures for ``policy`` (medians of ``repeats`` runs of ``steps`` recorded
+    steps): ``deploy_us_per_step``, ``deploy_policy_us_per_step``, ``deploy_controller_us_per_step``,
+    ``deploy_vs_controller_ratio`` and the per-run ``runs``."""
+    runner = DeployRunner.from_directory(policy)
+    measurements = record(runner, steps)
+    # What the runner fed its policy and its controller at each tick, for the references.
+    observations, controls = [], []
+    runner.reset()
+    for m in measurements:
+        out = runner.step(m)
+        observations.append(out.observation)
+        controls.append((runner.scale_action(out.action), quat_to_rpy(np.asarray(m.imu_orientation))))
+    controller = runner.controller
+
+    def control_tick(item) -> None:
+        (deltas, residuals), rpy = item
+        controller.apply_action(deltas, residuals)
+        controller.step(runner.dt_control, rpy)
+
+    runs = []
+    for _ in range(repeats):
+        runner.reset()
+        step_us = median_us(runner.step, measurements)
+        policy_us = median_us(runner.policy, observations)
+        runner.reset()
+        controller_us = median_us(control_tick, controls)
+        runs.append({"step_us": step_us, "policy_us": policy_us, "controller_us": controller_us})
+    step = statistics.median(r["step_us"] for r in runs)
+    control = statistics.median(r["controller_us"] for r in runs)
+    return {
+        "deploy_us_per_step": step,
+        "deploy_policy_us_per_step": statistics.median(r["policy_us"] for r in runs),
+        "deploy_controller_us_per_step": control,
+        "deploy_vs_controller_ratio": step / control,
+        "runs": runs,
+    }
+
+
 @command
 def main(argv: list[str] | None = None) -> int:
     p = ArgumentParser(description=__doc__)
@@ -96,37 +135,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = p.parse_args(argv)
 
-    runner = DeployRunner.from_directory(args.policy)
-    measurements = record(runner, args.steps)
-    # What the runner fed its policy and its controller at each tick, for the references.
-    observations, controls = [], []
-    runner.reset()
-    for m in measurements:
-        out = runner.step(m)
-        observations.append(out.observation)
-        controls.append((runner.scale_action(out.action), quat_to_rpy(np.asarray(m.imu_orientation))))
-    controller = runner.controller
-
-    def control_tick(item) -> None:
-        (deltas, residuals), rpy = item
-        controller.apply_action(deltas, residuals)
-        controller.step(runner.dt_control, rpy)
-
-    runs = []
-    for _ in range(args.repeats):
-        runner.reset()
-        step_us = median_us(runner.step, measurements)
-        policy_us = median_us(runner.policy, observations)
-        runner.reset()
-        controller_us = median_us(control_tick, controls)
-        runs.append({"step_us": step_us, "policy_us": policy_us, "controller_us": controller_us})
-    step = statistics.median(r["step_us"] for r in runs)
-    controller = statistics.median(r["controller_us"] for r in runs)
+    figures = deploy_figures(args.policy, args.repeats, args.steps)
+    runs = figures.pop("runs")
     result = {
-        "deploy_us_per_step": step,
-        "deploy_policy_us_per_step": statistics.median(r["policy_us"] for r in runs),
-        "deploy_controller_us_per_step": controller,
-        "deploy_vs_controller_ratio": step / controller,
+        **figures,
         "deploy_torch_imported": "torch" in sys.modules,
         "target_us": TARGET_US,
         "policy": str(args.policy.resolve().relative_to(REPO))

@@ -306,3 +306,20 @@ def test_the_state_estimate_skips_the_foot_kinematics_only_where_no_observation_
     np.testing.assert_array_equal(proprio.packed[3:37], reference.packed[3:37])
     np.testing.assert_array_equal(proprio.packed[61:], reference.packed[61:])
     assert np.isfinite(reference.packed).all()
+
+
+@pytest.mark.skipif(
+    not (REPO_ROOT / "policies" / "deployable" / POLICY_DIR / ONNX_FILE).is_file(),
+    reason="no shipped deployable policy",
+)
+def test_bench_deploy_section_reports_the_runner_step_of_the_deployable_policy(tmp_path):
+    """``benchmarks/bench.py --sections deploy`` writes deploy_us_per_step (the issue's key) for the
+    shipped deployable policy, beside its policy and controller parts (no target asserted: speed is
+    the benchmark's to report, not a unit test's)."""
+    bench = load_script("benchmarks/bench.py")
+    out = tmp_path / "bench.json"
+    assert bench.main(["--sections", "deploy", "--repeats", "1", "--json", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["sections"] == ["deploy"] and result["deploy_policy"].endswith("deployable/policy")
+    parts = result["deploy_policy_us_per_step"], result["deploy_controller_us_per_step"]
+    assert 0 < max(parts) < result["deploy_us_per_step"] and len(result["deploy_runs"]) == 1

@@ -63,7 +63,7 @@ env:
     - 0.45
     push_lateral: false
 total_timesteps: 4000000
-seed: 0
+seed: 1
 n_envs: 128
 vec_env: batched
 threads: null

@@ -10,7 +10,8 @@
 # (0-40 ms), observation noise at the base scales, and pushes of 0-0.45 m/s in any horizontal
 # direction every 3.5 s. The test conditions (training/evaluate_perturbations.py: friction x0.3,
 # trunk +30 %, kp -30 %, 0.5 m/s lateral pushes every 3 s) lie outside these ranges; the 40 ms
-# latency is at their edge. Exploration noise std 0.14 (log_std_init -2.0).
+# latency is at their edge. Exploration noise std 0.14 (log_std_init -2.0). Seed 1: the shipped run
+# (deployable_seed1; its checkpoint chosen with select_checkpoint.py --corner).
 #
 # Why offsets and the tuned start (README, Robustness; CHANGELOG 0.6.0): the previous deployable
 # policy (accumulated deltas from the default gait, std 0.61) pinned its step length at 0 and walked
@@ -44,7 +45,7 @@ env:
     push_speed: [0.0, 0.45]
     push_lateral: false
 total_timesteps: 4000000
-seed: 0
+seed: 1
 n_envs: 128
 vec_env: batched
 learning_rate: 0.0003
