@@ -258,21 +258,8 @@ def test_corner_selection_validates_at_the_hard_corner_of_the_training_randomisa
         randomize=True,
         randomization=box,
     )
-    config = TrainConfig(
-        env=env,
-        total_timesteps=1024,
-        n_envs=2,
-        n_steps=256,
-        batch_size=256,
-        n_epochs=1,
-        checkpoint_every=512,
-        eval_every=1024,
-        eval_terrain_seeds=(10_000,),
-        eval_seconds=1.0,
-        net_arch=(16, 16),
-    )
     run_dir = tmp_path / "run"
-    train(config, run_dir, progress_bar=False)
+    train(TrainConfig(**{**TINY, "env": env}), run_dir, progress_bar=False)  # TINY's run, randomised
     select = _script("select_checkpoint")
     argv = [str(run_dir), "--trials", "2", "--seconds", "1.0"]
     assert select.main(argv) == 0  # the default rule first: its record cannot be reused with --corner
