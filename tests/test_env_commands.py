@@ -252,16 +252,14 @@ def test_hardest_is_the_hard_corner_of_the_ranges_and_stays_inside_them():
         push_speed=(0.0, 0.45),
     )
     corner = box.hardest()
-    assert corner == Randomization(
+    assert corner == replace(  # CoM shift, noise and push timing as configured
+        box,
         friction=(0.35, 0.35),
         link_mass=(1.1, 1.1),
         trunk_mass=(0.25, 0.25),
-        com_offset=0.02,
         servo_gain=(0.75, 0.75),
         torque_limit=(0.85, 0.85),
         latency_steps=(2, 2),
-        obs_noise=1.0,
-        push_interval=3.5,
         push_speed=(0.45, 0.45),
     )
     assert corner.hardest() == corner and Randomization().hardest() == Randomization()
