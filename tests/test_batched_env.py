@@ -99,15 +99,25 @@ def test_bad_arguments_and_actions_are_refused():
     venv.close()
 
 
-def test_members_follow_the_curriculum_as_single_environments():
+@pytest.mark.parametrize(("observation", "scan"), [("reference", False), ("reference", True), ("proprio", True)])
+def test_members_follow_the_curriculum_as_single_environments(observation, scan):
     from quadctl.envs.curriculum import Curriculum
+    from quadctl.envs.height_scan import HeightScan
     from quadctl.suite import curriculum_terrain
 
     cur = Curriculum(kinds=("blocks", "slopes", "stairs_down"), start_level=3)
-    config = EnvConfig(terrain=curriculum_terrain(cur), episode_seconds=0.6, randomize=True)
+    config = EnvConfig(
+        terrain=curriculum_terrain(cur),
+        episode_seconds=0.6,
+        randomize=True,
+        observation=observation,
+        # Points out to 1.7 m ahead: past the 1 m of flat spawn pad ahead of the start.
+        height_scan=HeightScan(x=(-0.1, 0.5, 1.1, 1.7), y=(-0.2, 0.2)) if scan else None,
+    )
     batched, single = _pair(config, 4, 2)
     np.testing.assert_array_equal(batched.reset(), single.reset())
     rng = np.random.default_rng(2)
+    scan_spread = 0.0
     for _ in range(120):  # 30 steps an episode: four episodes each, on changing kinds and levels
         actions = rng.uniform(-1, 1, size=(4, 16)).astype(np.float32)
         ob, _, db, _ = batched.step(actions)
@@ -115,6 +125,10 @@ def test_members_follow_the_curriculum_as_single_environments():
         np.testing.assert_array_equal(ob, os_)
         np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
         np.testing.assert_array_equal(db, ds)
+        if scan:  # the scan ends the observation and sees the terrain's relief
+            tail = ob[:, -config.height_scan.size :]
+            scan_spread = max(scan_spread, float((tail.max(axis=1) - tail.min(axis=1)).max()))
+    assert not scan or scan_spread > 0.02, scan_spread
     for member, env in zip(batched.terrains, single.envs, strict=True):
         assert member.spec == env.unwrapped.terrain.spec
         assert member.curriculum.levels == env.unwrapped.terrain.curriculum.levels

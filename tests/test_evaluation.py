@@ -132,3 +132,29 @@ def test_evaluate_perturbations_rows_each_condition_against_its_nominal(tmp_path
     assert {r["controller"] for r in json.loads(out.read_text())["rows"]} == {"Deployable RL"}
     with pytest.raises(UsageError, match=r"--tuned-gait.*no such file"):
         script.main.__wrapped__([*argv, "--tuned-gait", str(tmp_path / "missing.yaml")])
+
+
+def test_evaluate_suite_through_evaluate_py_writes_every_row(tmp_path):
+    import json
+
+    from conftest import REPO_ROOT, load_script
+
+    script = load_script("training/evaluate.py")
+    out = tmp_path / "suite.json"
+    argv = [
+        "--suite", "--kinds", "stairs_up", "--levels", "1", "2", "--trials", "2", "--seconds", "1",
+        "--model", str(REPO_ROOT / "policies" / "adaptive_suite"),
+        "--perceptive-model", str(REPO_ROOT / "policies" / "adaptive_suite_perceptive"),
+        "--suite-json", str(out), "--suite-table", str(tmp_path / "s.md"), "--suite-plot", str(tmp_path / "s.png"),
+    ]  # fmt: skip
+    assert script.main(argv) == 0
+    record = json.loads(out.read_text())
+    controllers = ("Default gait", "Tuned fixed gait", "CasADi gait", "Adaptive RL", "Perceptive adaptive RL")
+    assert [(r["controller"], r["level"]) for r in record["rows"]] == [(c, lv) for lv in (1, 2) for c in controllers]
+    assert all(r["kind"] == "stairs_up" and r["trials"] == 2 for r in record["rows"])
+    assert record["policies"] == {
+        "Adaptive RL": str(REPO_ROOT / "policies" / "adaptive_suite" / "policy"),
+        "Perceptive adaptive RL": str(REPO_ROOT / "policies" / "adaptive_suite_perceptive" / "policy"),
+    }
+    table = (tmp_path / "s.md").read_text()
+    assert "| stairs_up | 2 | Perceptive adaptive RL |" in table and (tmp_path / "s.png").stat().st_size > 0

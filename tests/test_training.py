@@ -188,6 +188,11 @@ def test_config_validation_and_presets():
     for experiment in (stand, hold):
         assert experiment.seed == 1 and experiment.total_timesteps == command.total_timesteps
         assert experiment.env.terrain == command.env.terrain and experiment.env.reward == command.env.reward
+    # The perceptive curriculum preset is the blind one plus the height scan, nothing else.
+    blind, perceptive = load_config("curriculum"), load_config("curriculum_perceptive")
+    assert perceptive.env.height_scan is not None and blind.env.height_scan is None
+    assert perceptive.env.replace(height_scan=None) == blind.env
+    assert perceptive.to_dict() | {"env": None} == blind.to_dict() | {"env": None}
     # The deployable preset is the shipped deployable policy's recipe: offsets over the searched gait.
     deployable = load_config("deployable")
     from quadctl.gait import PARAM_NAMES, load_gait

@@ -6,6 +6,7 @@
     python training/evaluate.py --trials 5 --seconds 17 --json out.json --plot out.png --video out.mp4
     python training/evaluate.py --ray                   # the rows as Ray tasks (pip install quadctl[ray])
     python training/evaluate.py --bag runs/eval_bags    # a ROS 2 bag of each row's first trial (quadctl[ros2])
+    python training/evaluate.py --suite                 # the terrain suite instead (training/evaluate_suite.py)
 
 Rows: baseline on flat ground, baseline on rough terrain, the adaptive policy on rough terrain and
 on flat ground, and the residual-only policy on rough terrain. Rough trials use test terrain
@@ -31,6 +32,7 @@ leaves the trials' results as they are.
 
 from __future__ import annotations
 
+import importlib.util
 import re
 import sys
 from collections.abc import Callable
@@ -70,9 +72,27 @@ def baseline_env(gait: GaitParams | None, policy_env: EnvConfig | None) -> EnvCo
     return EnvConfig(robot=policy_env.robot, gait=gait).replace(**course)
 
 
+def _suite_main(argv: list[str]) -> int:
+    """``training/evaluate_suite.py``'s main with ``argv`` (the script beside this one)."""
+    path = Path(__file__).resolve().parent / "evaluate_suite.py"
+    spec = importlib.util.spec_from_file_location("quadctl_evaluate_suite", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.main.__wrapped__(argv)
+
+
 @command
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if "--suite" in argv:
+        return _suite_main([a for a in argv if a != "--suite"])
     p = ArgumentParser(description=__doc__)
+    p.add_argument(
+        "--suite",
+        action="store_true",
+        help="run the terrain-suite evaluation instead (training/evaluate_suite.py: the other options are "
+        "that script's, e.g. --kinds, --levels, --model, --perceptive-model, --trials)",
+    )
     p.add_argument(
         "--model",
         type=path_or_none,

@@ -6,8 +6,9 @@
 
 Rows per kind and level on test terrains: the default gait, the tuned fixed gait
 (gaits/search/, training/search_gait.py), the CasADi gait (gaits/casadi/, examples/tune_gait.py
---suite), and the learned policies (--model, --residual-model). Writes JSON, a Markdown table and a
-PNG with the 95 % intervals (quadctl.suite_report).
+--suite), and the learned policies (--model, the blind adaptive policy; --perceptive-model, one
+with a height scan; --residual-model). Writes JSON, a Markdown table and a PNG with the 95 %
+intervals (quadctl.suite_report). ``training/evaluate.py --suite`` runs this script.
 """
 
 from __future__ import annotations
@@ -49,15 +50,20 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the suite with parsed arguments (model, residual_model, trials, seconds, ray and the
-    suite's own options)."""
+    """Run the suite with parsed arguments (model, perceptive_model, residual_model, trials,
+    seconds, ray and the suite's own options)."""
     gaits = {
         "Default gait": lambda kind, level: GaitParams(),
         "Tuned fixed gait": _gait_files(GAITS / "search"),
         "CasADi gait": _gait_files(GAITS / "casadi"),
     }
     policies = {}
-    for name, path in (("Residual RL", args.residual_model), ("Adaptive RL", args.model)):
+    rows_of = (
+        ("Residual RL", args.residual_model),
+        ("Adaptive RL", args.model),
+        ("Perceptive adaptive RL", args.perceptive_model),
+    )
+    for name, path in rows_of:
         if path is not None:  # a missing path was refused by path_or_none
             policies[name] = load_policy(Path(path))
     rows, missing = run_suite(
@@ -86,6 +92,12 @@ def main(argv: list[str] | None = None) -> int:
         type=path_or_none,
         default=POLICY_DIR / "adaptive_suite",  # a Path: checked when loaded, not when parsed
         help="adaptive policy ('none' to skip)",
+    )
+    p.add_argument(
+        "--perceptive-model",
+        type=path_or_none,
+        default=None,
+        help="an adaptive policy with a height scan for a side-by-side row (default: none)",
     )
     p.add_argument(
         "--residual-model",

@@ -78,6 +78,13 @@ class DeployRunner:
     ) -> None:
         if not isinstance(env, EnvConfig):
             raise ConfigError("DeployRunner", "env", env, "an EnvConfig")
+        if env.height_scan is not None:
+            raise ConfigError(
+                "DeployRunner",
+                "env.height_scan",
+                env.height_scan.to_dict(),
+                "None: the runner has no elevation map to scan (a perceptive policy runs in the environments only)",
+            )
         self.env = env
         self.policy = policy
         self.robot = env_robot(env, robot, "DeployRunner")

@@ -14,8 +14,9 @@ how the work is done:
   ``mj_forward``) runs on a pool of threads, one contiguous chunk of environments each: MuJoCo's
   bindings release the GIL inside ``mj_step``, so the chunks run on separate cores;
 - observations and rewards are computed on (N, .) arrays, in the single environment's operation
-  order; the few transcendental functions (roll, pitch, yaw of each trunk) per environment with
-  :mod:`math`, as the single environment does.
+  order (a height scan per environment, with the single environment's function); the few
+  transcendental functions (roll, pitch, yaw of each trunk) per environment with :mod:`math`, as
+  the single environment does.
 
 Episodes auto-reset as in ``DummyVecEnv``: the final observation goes to
 ``info["terminal_observation"]`` and a time-out is flagged ``info["TimeLimit.truncated"]``.
@@ -41,6 +42,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices,
 from quadctl.batched import BatchedAdaptiveController
 from quadctl.envs.command_sampling import CommandSchedule
 from quadctl.envs.config import EnvConfig
+from quadctl.envs.height_scan import scan_heights
 from quadctl.envs.randomization import Perturbed
 from quadctl.envs.rewards import tracking_terms
 from quadctl.envs.scaling import env_robot, robot_scaling
@@ -144,6 +146,10 @@ class BatchedWalkVecEnv(VecEnv):
         )
         self._noise = config.randomization is not None and config.randomization.obs_noise > 0
         self._trunk = self.sims[0].trunk_id
+        scan = config.height_scan
+        self._scan_points = None if scan is None else scan.points(self.robot.scale.reach)
+        # Trunk height above flat ground when standing at the nominal hip height [m].
+        self._scan_reference = self.scaling.hip_height + self.robot.foot_radius
         self._actions: np.ndarray | None = None
         #: (N,) float64 rewards of the last step (``step`` returns them as float32, as DummyVecEnv).
         self.last_rewards = np.zeros(n)
@@ -236,11 +242,14 @@ class BatchedWalkVecEnv(VecEnv):
         if self._n_deltas:
             v = params[:, self._param_cols]
             norm = 2.0 * (v - self._param_lo) / (self._param_hi - self._param_lo) - 1.0
+        scans = self._scans(ids, packed)
         if self.config.observation == "reference":
             obs = np.empty((n, self.config.observation_dim))
             obs[:, :65] = packed
             if norm is not None:
-                obs[:, 65:] = norm
+                obs[:, 65 : 65 + self._n_deltas] = norm
+            if scans is not None:
+                obs[:, 65 + self._n_deltas :] = scans
             return obs, None
         rot = np.array([self.sims[i].data.xmat[self._trunk] for i in ids]).reshape(n, 3, 3)
         core = proprio_rows(packed, rot)
@@ -252,7 +261,22 @@ class BatchedWalkVecEnv(VecEnv):
             parts.append(np.array([self.commands[i].command for i in ids], dtype=float))
         if norm is not None:
             parts.append(norm)
+        if scans is not None:
+            parts.append(scans)
         return np.concatenate(parts, axis=1), core
+
+    def _scans(self, ids: list[int], packed: np.ndarray) -> np.ndarray | None:
+        """(n, scan size) height scans of members ``ids`` (None without ``config.height_scan``),
+        each as the single environment computes its own."""
+        scan = self.config.height_scan
+        if scan is None:
+            return None
+        standing, points = self._scan_reference, self._scan_points
+        rows = []
+        for i, row in zip(ids, packed, strict=True):
+            yaw = rpy_from_quat(*row[3:7].tolist())[2]
+            rows.append(scan_heights(self.sims[i].heightfield, points, row[0:3], yaw, standing, scan.clip))
+        return np.array(rows).reshape(len(ids), scan.size)
 
     # ------------------------------------------------------------------ VecEnv API
     def reset(self) -> VecEnvObs:

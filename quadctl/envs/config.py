@@ -28,6 +28,7 @@ from quadctl import paths
 from quadctl.controller import DEFAULT_RESIDUAL_SCALE, PARAM_ACTIONS
 from quadctl.envs.command_sampling import CommandSampling
 from quadctl.envs.curriculum import Curriculum
+from quadctl.envs.height_scan import HeightScan
 from quadctl.envs.randomization import Randomization
 from quadctl.envs.rewards import RewardWeights, reward_weights
 from quadctl.errors import ConfigError, reject_unknown_fields
@@ -252,6 +253,9 @@ class EnvConfig:
                                                        them (``proprio`` layout), the reward tracks them
     ``randomization``     None                         domain randomisation and perturbations
                                                        (:class:`Randomization`)
+    ``height_scan``       None                         terrain heights around the trunk at the end
+                                                       of the observation (:class:`HeightScan`;
+                                                       generated terrain or the flat world)
     ===================== ============================ ================================================
 
     ``control_dt`` left as None is resolved on construction, so a stored configuration always
@@ -276,6 +280,7 @@ class EnvConfig:
     randomize: bool = False
     commands: CommandSampling | None = None
     randomization: Randomization | None = None
+    height_scan: HeightScan | None = None
 
     def __post_init__(self) -> None:
         owner = "EnvConfig"
@@ -327,6 +332,16 @@ class EnvConfig:
                 raise ConfigError(
                     owner, "randomization.obs_noise", self.randomization.obs_noise, "0 unless observation is 'proprio'"
                 )
+        if self.height_scan is not None:
+            if not isinstance(self.height_scan, HeightScan):
+                raise ConfigError(owner, "height_scan", self.height_scan, "None or a HeightScan")
+            if not self.terrain.generated and self.terrain.world != "flat":
+                raise ConfigError(
+                    owner,
+                    "height_scan",
+                    self.height_scan.to_dict(),
+                    "None on a world file other than 'flat' (the scan reads generated terrain or flat ground)",
+                )
 
     # ------------------------------------------------------------------ derived values
     @property
@@ -341,8 +356,10 @@ class EnvConfig:
 
     @property
     def observation_dim(self) -> int:
-        """Length of the observation: the layout, then the adapted parameters (normalised)."""
-        return LAYOUT_DIMS[self.observation] + (3 if self.commands is not None else 0) + len(self.adapted_params)
+        """Length of the observation: the layout, the command, the adapted parameters (normalised),
+        then the height scan."""
+        scan = 0 if self.height_scan is None else self.height_scan.size
+        return LAYOUT_DIMS[self.observation] + (3 if self.commands is not None else 0) + len(self.adapted_params) + scan
 
     @property
     def weights(self) -> RewardWeights:
@@ -403,12 +420,16 @@ class EnvConfig:
     # ------------------------------------------------------------------ (de)serialisation
     def to_dict(self) -> dict[str, Any]:
         """Plain types only (YAML and JSON), read back by :meth:`from_dict` (``param_action`` only
-        when it is not the default ``"delta"``)."""
+        when it is not the default ``"delta"``, ``height_scan`` only when set)."""
         d: dict[str, Any] = {}
         for f in fields(self):
             value = getattr(self, f.name)
             if f.name == "param_action" and value == "delta":
                 continue  # the default, written only when it is not: records made before it stay bitwise
+            if f.name == "height_scan":
+                if value is not None:
+                    d[f.name] = value.to_dict()
+                continue
             if f.name == "terrain":
                 value = value.to_dict()
             elif f.name == "gait":
@@ -436,6 +457,8 @@ class EnvConfig:
             values["commands"] = CommandSampling.from_dict(values["commands"])
         if values.get("randomization") is not None:
             values["randomization"] = Randomization.from_dict(values["randomization"])
+        if values.get("height_scan") is not None:
+            values["height_scan"] = HeightScan.from_dict(values["height_scan"])
         if "reward_weights" in values:
             rw = values["reward_weights"] or {}
             if not isinstance(rw, dict):
@@ -452,7 +475,8 @@ class EnvConfig:
     @classmethod
     def from_kwargs(cls, base: EnvConfig | None = None, **kwargs: Any) -> EnvConfig:
         """``base`` (default: ``EnvConfig()``) with fields given as keyword arguments: every field
-        by its name, the terrain's as ``terrain_<name>``; ``gait`` may be a mapping or a gait file.
+        by its name, the terrain's as ``terrain_<name>``; ``gait`` may be a mapping or a gait file,
+        ``height_scan`` a mapping or ``True``.
 
         A generated-terrain keyword (``terrain_seeds``) without ``terrain_world`` means generated
         terrain (``terrain_world=None``); ``terrain_world`` alone clears the seeds.
@@ -464,6 +488,8 @@ class EnvConfig:
             kw["gait"] = resolve_gait(kw["gait"])
         if "reward_weights" in kw and isinstance(kw["reward_weights"], dict):
             kw["reward_weights"] = tuple(kw["reward_weights"].items())
+        if kw.get("height_scan") is not None and not isinstance(kw["height_scan"], HeightScan):
+            kw["height_scan"] = HeightScan.from_dict(kw["height_scan"])
         if "terrain_seeds" in kw and kw["terrain_seeds"] is not None and "terrain_world" not in kw:
             kw["terrain_world"] = None
         if "terrain_world" in kw and kw["terrain_world"] is not None and "terrain_seeds" not in kw:

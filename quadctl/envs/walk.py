@@ -42,6 +42,10 @@ Observation layouts (``observation``):
     relative to the body, body frame (12); foot velocities, body frame (12); contacts (4);
     gait parameters (adaptive action only).
 
+Height scan (``EnvConfig.height_scan``, any layout): terrain heights on a grid around the trunk in
+its heading frame, relative to the ground under a trunk standing at the nominal height, end the
+observation (:mod:`quadctl.envs.height_scan`; generated terrain or the flat world).
+
 Episodes end ``terminated`` when |roll| or |pitch| exceeds 60 deg or the physics diverges
 (``info["diverged"]``), and ``truncated`` at the time limit.
 """
@@ -58,6 +62,7 @@ import numpy as np
 from quadctl.controller import AdaptiveController
 from quadctl.envs.command_sampling import CommandSchedule
 from quadctl.envs.config import EnvConfig
+from quadctl.envs.height_scan import scan_heights
 from quadctl.envs.randomization import NOISE_SCALES, Perturbed
 from quadctl.envs.rewards import tracking_terms
 from quadctl.envs.scaling import START_OFFSET, env_robot, robot_scaling
@@ -156,6 +161,8 @@ class ObservationLayout:
         self.dim = config.observation_dim
         self.adapted = config.adapted_params
         self.has_command = config.commands is not None
+        #: Entries of the height scan that end the observation (0 without one).
+        self.scan_size = 0 if config.height_scan is None else config.height_scan.size
         self._param_lo = [getattr(ranges, n).min for n in self.adapted]
         self._param_hi = [getattr(ranges, n).max for n in self.adapted]
 
@@ -180,6 +187,7 @@ class ObservationLayout:
         ground_height: float | None = None,
         command: tuple[float, float, float] | None = None,
         noise: np.ndarray | None = None,
+        height_scan: np.ndarray | None = None,
     ) -> np.ndarray:
         """The (``dim``,) observation.
 
@@ -191,7 +199,19 @@ class ObservationLayout:
             ground_height: terrain height under the body [m], world z (``"local"`` layout only).
             command: the velocity command in force (vx, vy, yaw rate), with commands.
             noise: (37,) observation noise added to the ``"proprio"`` entries, or None.
+            height_scan: the (``scan_size``,) height scan
+                (:func:`quadctl.envs.height_scan.scan_heights`), given exactly when the
+                configuration has one.
         """
+        if (height_scan is None) != (self.scan_size == 0) or (
+            height_scan is not None and np.shape(height_scan) != (self.scan_size,)
+        ):
+            raise ConfigError(
+                "ObservationLayout.build",
+                "height_scan",
+                None if height_scan is None else np.shape(height_scan),
+                f"a ({self.scan_size},) scan" if self.scan_size else "None (the configuration has no height scan)",
+            )
         n = len(self.adapted)
         if self.layout == "proprio":
             if body_rotation is None or (self.has_command and command is None):
@@ -208,14 +228,18 @@ class ObservationLayout:
                 obs[37:40] = command
                 k = 40
             if n:
-                obs[k:] = self.normalised_params(params)
+                obs[k : k + n] = self.normalised_params(params)
+            if height_scan is not None:
+                obs[k + n :] = height_scan
             return obs
         if self.layout == "reference":
             # The reference layout's first 65 entries are SensorReading.packed, in the same order.
-            obs = np.empty(65 + n)
+            obs = np.empty(self.dim)
             obs[:65] = r.packed
             if n:
-                obs[65:] = self.normalised_params(params)
+                obs[65 : 65 + n] = self.normalised_params(params)
+            if height_scan is not None:
+                obs[65 + n :] = height_scan
             return obs
         if body_rotation is None or ground_height is None:
             raise ConfigError(
@@ -237,6 +261,8 @@ class ObservationLayout:
             values = np.array([getattr(params, name) for name in self.adapted])
             lo, hi = np.array(self._param_lo), np.array(self._param_hi)
             parts.append(2.0 * (values - lo) / (hi - lo) - 1.0)
+        if height_scan is not None:
+            parts.append(height_scan)
         return np.concatenate(parts)
 
 
@@ -323,6 +349,10 @@ class QuadrupedWalkEnv(gym.Env):
         self._delta_scale_list = [self.scaling.delta_scales[n] for n in adapted]
         #: Builds the observation of ``config.observation`` (shared with :mod:`quadctl.deploy`).
         self.observation_layout = ObservationLayout(config, self.ranges)
+        scan = config.height_scan
+        self._scan_points = None if scan is None else scan.points(self.robot.scale.reach)
+        # Trunk height above flat ground when standing at the nominal hip height [m].
+        self._scan_reference = self.scaling.hip_height + self.robot.foot_radius
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(config.action_dim,), dtype=np.float32)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, shape=(config.observation_dim,), dtype=np.float64)
         self._steps = 0
@@ -378,17 +408,28 @@ class QuadrupedWalkEnv(gym.Env):
         return deltas, [v * scale for v in clipped[n:]]
 
     # ------------------------------------------------------------------ observation
+    def height_scan(self, r: SensorReading) -> np.ndarray | None:
+        """The height scan of reading ``r`` (``config.height_scan``; None without one)."""
+        scan = self.config.height_scan
+        if scan is None:
+            return None
+        yaw = rpy_from_quat(*r.body_quat.tolist())[2]
+        return scan_heights(self.sim.heightfield, self._scan_points, r.body_pos, yaw, self._scan_reference, scan.clip)
+
     def _observation(self, r: SensorReading) -> np.ndarray:
         layout = self.observation_layout
+        scan = self.height_scan(r)
         if layout.layout == "proprio":
             p = self.perturbed
             noise = p.noise(self.np_random, PROPRIO_NOISE) if p is not None and p.config.obs_noise > 0 else None
             command = None if self.commands is None else tuple(self.commands.command)
-            return layout.build(r, self.controller.params, self.sim.body_rotation(), command=command, noise=noise)
+            return layout.build(
+                r, self.controller.params, self.sim.body_rotation(), command=command, noise=noise, height_scan=scan
+            )
         if layout.needs_body_frame:
             ground = self.sim.terrain_height(r.body_pos[0], r.body_pos[1])
-            return layout.build(r, self.controller.params, self.sim.body_rotation(), ground)
-        return layout.build(r, self.controller.params)
+            return layout.build(r, self.controller.params, self.sim.body_rotation(), ground, height_scan=scan)
+        return layout.build(r, self.controller.params, height_scan=scan)
 
     # ------------------------------------------------------------------ reward
     def _get_rew(

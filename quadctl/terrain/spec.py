@@ -197,6 +197,21 @@ class Heightfield(NamedTuple):
             (1 - fv) * ((1 - fu) * h[i, j] + fu * h[i, j + 1]) + fv * ((1 - fu) * h[i + 1, j] + fu * h[i + 1, j + 1])
         )
 
+    def heights_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """:meth:`height_at` of many points: (P,) bilinear heights at world (x[i], y[i]) [m]; 0
+        outside the heightfield. Finite coordinates only."""
+        s = self.spec
+        u = (np.asarray(x, dtype=float) - s.x_min) / s.resolution
+        v = (np.asarray(y, dtype=float) + s.half_width) / s.resolution
+        nrow, ncol = self.heights.shape
+        inside = (u >= 0) & (u <= ncol - 1) & (v >= 0) & (v <= nrow - 1)
+        j = np.minimum(np.clip(u, 0, ncol - 1).astype(np.intp), ncol - 2)
+        i = np.minimum(np.clip(v, 0, nrow - 1).astype(np.intp), nrow - 2)
+        fu, fv = u - j, v - i
+        h = self.heights
+        out = (1 - fv) * ((1 - fu) * h[i, j] + fu * h[i, j + 1]) + fv * ((1 - fu) * h[i + 1, j] + fu * h[i + 1, j + 1])
+        return np.where(inside, out, 0.0)
+
     def max_height_near(self, x: float, y: float, radius: float) -> float:
         """Largest height within a square of half side ``radius`` around (x, y) [m]."""
         s = self.spec
