@@ -157,3 +157,26 @@ def test_a_perceptive_run_trains_selects_exports_and_reloads(tmp_path):
     trial_env = make_env(trained.env.for_trials(1.0, seeds=(20_000,)))
     obs, _ = trial_env.reset(seed=0)
     assert trained.policy(obs).shape == (16,)
+
+
+def test_scan_ablation_runs_each_row_with_and_without_the_scan(tmp_path):
+    import json
+
+    from conftest import REPO_ROOT, load_script
+
+    from quadctl.errors import UsageError
+
+    script = load_script("examples/scan_ablation.py")
+    out = tmp_path / "a.json"
+    argv = ["--rows", "stairs_up:2", "--trials", "2", "--seconds", "1", "--json", str(out)]
+    assert script.main(argv) == 0
+    rows = json.loads(out.read_text())["rows"]
+    assert [(r["kind"], r["level"], r["scan"]) for r in rows] == [
+        ("stairs_up", 2, "as trained"),
+        ("stairs_up", 2, "set to 0"),
+    ]
+    assert rows[0]["distance_mean"] != rows[1]["distance_mean"]  # the policy reads its scan
+    with pytest.raises(UsageError, match="height scan"):  # a blind policy has nothing to ablate
+        script.main.__wrapped__([*argv, "--model", str(REPO_ROOT / "policies" / "adaptive_suite")])
+    with pytest.raises(UsageError, match="kind:level"):
+        script.main.__wrapped__(["--rows", "stairs:2"])
