@@ -10,9 +10,9 @@ hip height (hip height above the foot centres, plus the foot radius)::
 
 so flat ground under a trunk at the nominal height reads 0 everywhere, a step up ahead reads its
 rise, and a trunk that sags reads the sag. The points are metres for quadctl's robot and scale
-with the leg reach for another robot (as ``residual_scale``); ``standing_height`` is the
-robot's nominal hip height plus its foot radius. Heights are the generated heightfield's, interpolated bilinearly
-(:meth:`quadctl.terrain.Heightfield.heights_at`): a perfect map, no noise, no occlusion.
+with the leg reach for another robot (as ``residual_scale``); ``standing_height`` is the robot's
+nominal hip height plus its foot radius. Heights are the generated heightfield's, interpolated
+bilinearly (:meth:`quadctl.terrain.Heightfield.heights_at`): a perfect map, no noise, no occlusion.
 
 The scan's entries end the observation, after the layout's own entries (and the command and the
 gait parameters), points in x-major order: ``(x[0], y[0]), (x[0], y[1]), ...``.
@@ -30,7 +30,7 @@ from quadctl.terrain import Heightfield
 from quadctl.validation import require_float, require_float_tuple
 
 #: Default grid for quadctl's robot [m]: 13 points from 0.15 m behind the trunk to 0.45 m ahead,
-#: every 5 cm (a stair tread is 26-34 cm), on three lines: under the left feet, the trunk, the right feet.
+#: every 5 cm (a stair tread is 26-34 cm), on three lines: under the right feet, the trunk, the left feet.
 DEFAULT_SCAN_X: tuple[float, ...] = tuple(round(-0.15 + 0.05 * i, 2) for i in range(13))
 DEFAULT_SCAN_Y: tuple[float, ...] = (-0.1, 0.0, 0.1)
 #: Largest number of scan points.
