@@ -42,7 +42,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices,
 from quadctl.batched import BatchedAdaptiveController
 from quadctl.envs.command_sampling import CommandSchedule
 from quadctl.envs.config import EnvConfig
-from quadctl.envs.height_scan import scan_heights
+from quadctl.envs.height_scan import scan_geometry, scan_heights
 from quadctl.envs.randomization import Perturbed
 from quadctl.envs.rewards import tracking_terms
 from quadctl.envs.scaling import env_robot, robot_scaling
@@ -146,10 +146,9 @@ class BatchedWalkVecEnv(VecEnv):
         )
         self._noise = config.randomization is not None and config.randomization.obs_noise > 0
         self._trunk = self.sims[0].trunk_id
-        scan = config.height_scan
-        self._scan_points = None if scan is None else scan.points(self.robot.scale.reach)
-        # Trunk height above flat ground when standing at the nominal hip height [m].
-        self._scan_reference = self.scaling.hip_height + self.robot.foot_radius
+        self._scan_points, self._scan_reference = scan_geometry(
+            config.height_scan, self.robot.scale.reach, self.scaling.hip_height, self.robot.foot_radius
+        )
         self._actions: np.ndarray | None = None
         #: (N,) float64 rewards of the last step (``step`` returns them as float32, as DummyVecEnv).
         self.last_rewards = np.zeros(n)

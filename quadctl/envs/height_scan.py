@@ -91,6 +91,13 @@ class HeightScan:
         return cls(**data)
 
 
+def scan_geometry(scan: HeightScan | None, reach_scale: float, hip_height: float, foot_radius: float):
+    """An environment's (points, standing height) for ``scan``: the grid scaled with the robot's
+    leg reach, (size, 2) [m] (None without a scan), and the trunk's height above flat ground when
+    standing at the nominal hip height [m]."""
+    return (None if scan is None else scan.points(reach_scale)), hip_height + foot_radius
+
+
 def scan_heights(
     heightfield: Heightfield | None,
     points: np.ndarray,

@@ -62,7 +62,7 @@ import numpy as np
 from quadctl.controller import AdaptiveController
 from quadctl.envs.command_sampling import CommandSchedule
 from quadctl.envs.config import EnvConfig
-from quadctl.envs.height_scan import scan_heights
+from quadctl.envs.height_scan import scan_geometry, scan_heights
 from quadctl.envs.randomization import NOISE_SCALES, Perturbed
 from quadctl.envs.rewards import tracking_terms
 from quadctl.envs.scaling import START_OFFSET, env_robot, robot_scaling
@@ -349,10 +349,9 @@ class QuadrupedWalkEnv(gym.Env):
         self._delta_scale_list = [self.scaling.delta_scales[n] for n in adapted]
         #: Builds the observation of ``config.observation`` (shared with :mod:`quadctl.deploy`).
         self.observation_layout = ObservationLayout(config, self.ranges)
-        scan = config.height_scan
-        self._scan_points = None if scan is None else scan.points(self.robot.scale.reach)
-        # Trunk height above flat ground when standing at the nominal hip height [m].
-        self._scan_reference = self.scaling.hip_height + self.robot.foot_radius
+        self._scan_points, self._scan_reference = scan_geometry(
+            config.height_scan, self.robot.scale.reach, self.scaling.hip_height, self.robot.foot_radius
+        )
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(config.action_dim,), dtype=np.float32)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, shape=(config.observation_dim,), dtype=np.float64)
         self._steps = 0
