@@ -395,6 +395,7 @@ class AdaptiveController(BaselineController):
 
     Args:
         residual_scale: bound of each residual component [m] (default 0.01).
+        residual_scale_z: bound of the vertical components [m]; ``residual_scale`` when None.
         param_action: how :meth:`apply_action`'s parameter entries act, ``"delta"`` or
             ``"offset"`` (:data:`PARAM_ACTIONS`).
         Other arguments as :class:`BaselineController`.
@@ -414,6 +415,7 @@ class AdaptiveController(BaselineController):
         command_ranges: CommandRanges | None = None,
         command_config: CommandConfig | None = None,
         param_action: str = "delta",
+        residual_scale_z: float | None = None,
     ) -> None:
         super().__init__(
             robot,
@@ -427,6 +429,11 @@ class AdaptiveController(BaselineController):
             command_config=command_config,
         )
         self.residual_scale = require_float("AdaptiveController", "residual_scale", residual_scale, 0.0, unit="m")
+        z = self.residual_scale
+        if residual_scale_z is not None:
+            z = require_float("AdaptiveController", "residual_scale_z", residual_scale_z, 0.0, unit="m")
+        self.residual_scale_z = z
+        self._bound_list = [self.residual_scale, self.residual_scale, z] * 4
         if param_action not in PARAM_ACTIONS:
             raise ConfigError("AdaptiveController", "param_action", param_action, f"one of {list(PARAM_ACTIONS)}")
         self.param_action = param_action
@@ -451,7 +458,8 @@ class AdaptiveController(BaselineController):
                 the nominal parameters (``"offset"``); the sums are clamped to the ranges. Not
                 applied while the zero command is set, with ``CommandConfig.hold_params``.
             residuals: (4, 3) foot offsets in the body frame [m] (or a flat list of 12, leg-major),
-                or None; each component is clamped to ``[-residual_scale, residual_scale]``.
+                or None; each component is clamped to ``[-residual_scale, residual_scale]`` (the
+                vertical ones to ``residual_scale_z``).
         """
         if param_deltas is not None:
             d = _finite_floats("param_deltas", param_deltas, (4,))
@@ -466,9 +474,10 @@ class AdaptiveController(BaselineController):
             ]
             self.params = GaitParams(*values, p.duty_factor, p.pattern)
         if residuals is not None:
-            bound = self.residual_scale
             r = _finite_floats("residuals", residuals, (4, 3))
-            self._residual_list = [-bound if v < -bound else bound if v > bound else v for v in r]
+            self._residual_list = [
+                -b if v < -b else b if v > b else v for v, b in zip(r, self._bound_list, strict=True)
+            ]
 
     def _residuals(self) -> list[float]:
         return self._residual_list

@@ -33,11 +33,16 @@ def _pair(config: EnvConfig, n: int, n_threads: int):
 
 
 @pytest.mark.parametrize(
-    ("action", "param_action", "n_threads"),
-    [("adaptive", "delta", 2), ("residual", "delta", 1), ("adaptive", "offset", 2)],
+    ("action", "param_action", "n_threads", "scale_z"),
+    [
+        ("adaptive", "delta", 2, None),
+        ("residual", "delta", 1, None),
+        ("adaptive", "offset", 2, None),
+        ("adaptive", "delta", 2, 0.04),
+    ],
 )
-def test_members_step_bitwise_as_single_environments(action, param_action, n_threads):
-    config = CONFIG.replace(action=action, param_action=param_action)
+def test_members_step_bitwise_as_single_environments(action, param_action, n_threads, scale_z):
+    config = CONFIG.replace(action=action, param_action=param_action, residual_scale_z=scale_z)
     batched, single = _pair(config, 5, n_threads)
     obs_b, obs_s = batched.reset(), single.reset()
     np.testing.assert_array_equal(obs_b, obs_s)

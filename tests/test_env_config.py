@@ -32,13 +32,16 @@ FULL = EnvConfig(
 
 def test_round_trips_through_yaml_and_json():
     for dump, load in ((yaml.safe_dump, yaml.safe_load), (json.dumps, json.loads)):
-        for cfg in (EnvConfig(), FULL, EnvConfig(param_action="offset")):
+        for cfg in (EnvConfig(), FULL, EnvConfig(param_action="offset"), EnvConfig(residual_scale_z=0.04)):
             assert EnvConfig.from_dict(load(dump(cfg.to_dict()))) == cfg
     # param_action is written only when it is not the default (records made before it existed are
     # bitwise those written now), and a record without it reads as the reference design's deltas.
     assert "param_action" not in EnvConfig().to_dict()
     assert EnvConfig(param_action="offset").to_dict()["param_action"] == "offset"
     assert EnvConfig.from_dict(EnvConfig().to_dict()).param_action == "delta"
+    # residual_scale_z likewise: only when set, and unset it is the horizontal scale.
+    assert "residual_scale_z" not in EnvConfig().to_dict()
+    assert EnvConfig(residual_scale_z=0.04).to_dict()["residual_scale_z"] == 0.04
     # A contiguous pool is stored compactly and read back the same.
     cfg = EnvConfig(terrain=TerrainConfig(world=None, seeds=tuple(range(5, 205))))
     assert cfg.to_dict()["terrain"]["seeds"] == {"start": 5, "count": 200}
@@ -71,6 +74,11 @@ def test_control_dt_is_resolved_and_stored():
         ({"episode_seconds": float("inf")}, r"episode_seconds"),
         ({"settle_steps": 2.5}, r"settle_steps"),
         ({"residual_scale": True}, r"residual_scale"),
+        (
+            {"residual_scale_z": -0.01},
+            r"residual_scale_z = -0\.01 is invalid; allowed: a finite number in \[0, inf\) m",
+        ),
+        ({"residual_scale_z": "4 cm"}, r"residual_scale_z = '4 cm'"),
         ({"terrain": {"world": None, "seeds": [1.9]}}, r"seeds\[0\] = 1\.9"),
         ({"terrain": {"world": None, "seeds": []}}, r"at least one seed"),
         ({"terrain": {"world": None, "seeds": [1], "level": 7}}, r"level = 7.*one of \[0, 1, 2, 3, 4, 5\]"),
@@ -107,6 +115,20 @@ def test_environment_is_built_from_its_config_alone():
     # The same config through the keyword path gives the same environment.
     same = QuadrupedWalkEnv(**{k: v for k, v in _flat_kwargs(FULL).items()})
     assert same.config == FULL
+
+
+def test_vertical_residual_scale_reaches_the_controller_and_its_clamp():
+    # One unit of action moves a foot residual_scale sideways and residual_scale_z up, in the
+    # environment's scaling and in the controller's clamp alike.
+    env = make_env(EnvConfig(residual_scale_z=0.04, terrain=TerrainConfig(world="flat")))
+    env.reset(seed=0)
+    deltas, residuals = env._split_action(np.ones(16))
+    assert residuals == [0.01, 0.01, 0.04] * 4
+    env.controller.apply_action(None, np.full((4, 3), 0.5))
+    assert env.controller._residuals() == [0.01, 0.01, 0.04] * 4
+    plain = make_env(EnvConfig(terrain=TerrainConfig(world="flat")))
+    assert plain._split_action(np.ones(16))[1] == [0.01] * 12
+    assert plain.controller.residual_scale_z == plain.controller.residual_scale == 0.01
 
 
 def _flat_kwargs(cfg: EnvConfig) -> dict:

@@ -193,6 +193,11 @@ def test_config_validation_and_presets():
     assert perceptive.env.height_scan is not None and blind.env.height_scan is None
     assert perceptive.env.replace(height_scan=None) == blind.env
     assert perceptive.to_dict() | {"env": None} == blind.to_dict() | {"env": None}
+    # ... and the lifting one is the perceptive one plus the vertical residual scale.
+    lifting = load_config("curriculum_perceptive_z")
+    assert lifting.env.residual_scale_z == 0.04 and perceptive.env.residual_scale_z is None
+    assert lifting.env.replace(residual_scale_z=None) == perceptive.env
+    assert lifting.to_dict() | {"env": None} == perceptive.to_dict() | {"env": None}
     # The deployable preset is the shipped deployable policy's recipe: offsets over the searched gait.
     deployable = load_config("deployable")
     from quadctl.gait import PARAM_NAMES, load_gait

@@ -100,6 +100,7 @@ class BatchedAdaptiveController:
         heading_gain: stroke-length difference per radian of heading error [m/rad].
         max_stride_delta: bound of that difference [m].
         residual_scale: bound of each foot-residual component [m].
+        residual_scale_z: bound of the vertical components [m]; ``residual_scale`` when None.
         backend_factory: builds each environment's QP backend; ``quadctl.ik.make_backend(ik_config)``
             when None.
         scalar_tail: see :class:`BatchedWholeLegIK`.
@@ -127,6 +128,7 @@ class BatchedAdaptiveController:
         command_ranges: CommandRanges | None = None,
         command_config: CommandConfig | None = None,
         param_action: str = "delta",
+        residual_scale_z: float | None = None,
     ) -> None:
         owner = "BatchedAdaptiveController"
         if not (isinstance(n_envs, (int, np.integer)) and n_envs >= 1):
@@ -154,6 +156,7 @@ class BatchedAdaptiveController:
             ("heading_gain", heading_gain, (0.0, math.inf)),
             ("max_stride_delta", max_stride_delta, (0.0, math.inf)),
             ("residual_scale", residual_scale, (0.0, math.inf)),
+            ("residual_scale_z", residual_scale if residual_scale_z is None else residual_scale_z, (0.0, math.inf)),
         ):
             if not (np.isfinite(value) and allowed[0] <= value <= allowed[1]):
                 raise ConfigError(owner, name, value, "[0, 1]" if allowed[1] == 1.0 else ">= 0")
@@ -161,6 +164,8 @@ class BatchedAdaptiveController:
         self.heading_gain = float(heading_gain)
         self.max_stride_delta = float(max_stride_delta)
         self.residual_scale = float(residual_scale)
+        self.residual_scale_z = self.residual_scale if residual_scale_z is None else float(residual_scale_z)
+        self._bound = np.tile([self.residual_scale, self.residual_scale, self.residual_scale_z], 4)
         #: (N, 4) nominal parameters and (N,) duty factors of each environment.
         self.nominal_params = np.array([p.as_array() for p in nominal_list])
         self.nominal_duty = np.array([float(p.duty_factor) for p in nominal_list])
@@ -327,7 +332,8 @@ class BatchedAdaptiveController:
                 the ranges. Not applied for the environments whose command set is the zero
                 command, with ``CommandConfig.hold_params``.
             residuals: (N, 12) (leg-major) or (N, 4, 3) foot offsets in the body frame [m], or
-                None; each component is clamped to ``[-residual_scale, residual_scale]``.
+                None; each component is clamped to ``[-residual_scale, residual_scale]`` (the
+                vertical ones to ``residual_scale_z``).
         """
         n = self.n_envs
         d = None if param_deltas is None else _action_array("param_deltas", param_deltas, (n, 4), (n, 4))
@@ -341,7 +347,7 @@ class BatchedAdaptiveController:
                 v = np.where(standing[:, None], self._params, v)
             self._params = v
         if r is not None:
-            bound = self.residual_scale
+            bound = self._bound  # (12,): r is (N, 12) here
             self._residuals = np.where(r < -bound, -bound, np.where(r > bound, bound, r))
 
     def standing_targets(self, env_ids: Sequence[int] | np.ndarray | None = None) -> BatchedControlOutput:

@@ -100,6 +100,7 @@ class DeployRunner:
             params=env.gait,
             ranges=ranges,
             residual_scale=self.scaling.residual_scale,
+            residual_scale_z=self.scaling.residual_scale_z,
             command_config=None if env.commands is None else env.commands.command_config(),
             param_action=env.param_action,
         )
@@ -107,6 +108,7 @@ class DeployRunner:
         self.state = StateEstimate(self.robot, env.observation)
         self._n_deltas = len(env.adapted_params)
         self._delta_scales = [self.scaling.delta_scales[n] for n in env.adapted_params]
+        self._residual_bounds = self.scaling.residual_bounds.tolist()
         self._tick = 0
         #: The velocity command in force (policies trained with commands; zero until set).
         self.command: tuple[float, float, float] | None = (0.0, 0.0, 0.0) if env.commands is not None else None
@@ -176,8 +178,7 @@ class DeployRunner:
         clipped = [-1.0 if v < -1.0 else 1.0 if v > 1.0 else v for v in values]
         n = self._n_deltas
         deltas = [v * s for v, s in zip(clipped[:n], self._delta_scales, strict=True)] if n else None
-        scale = self.scaling.residual_scale
-        return deltas, [v * scale for v in clipped[n:]]
+        return deltas, [v * s for v, s in zip(clipped[n:], self._residual_bounds, strict=True)]
 
     def observation(self, m: RobotMeasurement) -> np.ndarray:
         """The (observation_dim,) observation of a measurement, as the environment builds it."""

@@ -112,6 +112,7 @@ class BatchedWalkVecEnv(VecEnv):
             params=config.gait,
             ranges=self.ranges,
             residual_scale=self.scaling.residual_scale,
+            residual_scale_z=self.scaling.residual_scale_z,
             command_config=None if config.commands is None else config.commands.command_config(),
             param_action=config.param_action,
         )
@@ -120,6 +121,7 @@ class BatchedWalkVecEnv(VecEnv):
         self._n_deltas = len(adapted)
         self._param_cols = [PARAM_NAMES.index(p) for p in adapted]
         self._delta_scales = np.array([self.scaling.delta_scales[p] for p in adapted])
+        self._residual_bounds = self.scaling.residual_bounds
         self._param_lo = np.array([getattr(self.ranges, p).min for p in adapted])
         self._param_hi = np.array([getattr(self.ranges, p).max for p in adapted])
         observation_space = gym.spaces.Box(-np.inf, np.inf, shape=(config.observation_dim,), dtype=np.float64)
@@ -307,7 +309,7 @@ class BatchedWalkVecEnv(VecEnv):
         if k:
             deltas = np.zeros((n, 4))
             deltas[:, self._param_cols] = clipped[:, :k] * self._delta_scales
-        return deltas, clipped[:, k:] * self.scaling.residual_scale
+        return deltas, clipped[:, k:] * self._residual_bounds
 
     def _tick(self, diverged: np.ndarray, reasons: list[str | None], read: bool) -> np.ndarray:
         """One controller tick of every environment (the batched controller, then the physics on

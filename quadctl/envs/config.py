@@ -239,6 +239,10 @@ class EnvConfig:
     ``gait``              None (robot defaults)        nominal :class:`~quadctl.gait.GaitParams`
     ``residual_scale``    0.01                         foot residual per unit action [m] (for quadctl's
                                                        robot; times the leg-reach ratio for another)
+    ``residual_scale_z``  None (``residual_scale``)    the vertical residual's scale [m], when it
+                                                       differs (for quadctl's robot; times the
+                                                       hip-height ratio for another): room to lift
+                                                       a foot onto a step
     ``reward``            ``"reference"``              named reward set (``REWARD_SETS``)
     ``reward_weights``    ()                           per-term overrides, (name, weight) pairs
     ``policy_dt``         0.02                         policy period [s]
@@ -269,6 +273,7 @@ class EnvConfig:
     terrain: TerrainConfig = field(default_factory=TerrainConfig)
     gait: GaitParams | None = None
     residual_scale: float = DEFAULT_RESIDUAL_SCALE
+    residual_scale_z: float | None = None
     reward: str = "reference"
     reward_weights: tuple[tuple[str, float], ...] = ()
     policy_dt: float = 0.02
@@ -296,6 +301,9 @@ class EnvConfig:
         if self.gait is not None and not isinstance(self.gait, GaitParams):
             raise ConfigError(owner, "gait", self.gait, "None or GaitParams (from_dict also reads mappings and files)")
         set_(self, "residual_scale", require_float(owner, "residual_scale", self.residual_scale, 0.0, unit="m"))
+        if self.residual_scale_z is not None:
+            z = require_float(owner, "residual_scale_z", self.residual_scale_z, 0.0, unit="m")
+            set_(self, "residual_scale_z", z)
         overrides = self.reward_weights
         if isinstance(overrides, dict):
             overrides = tuple(overrides.items())
@@ -420,12 +428,15 @@ class EnvConfig:
     # ------------------------------------------------------------------ (de)serialisation
     def to_dict(self) -> dict[str, Any]:
         """Plain types only (YAML and JSON), read back by :meth:`from_dict` (``param_action`` only
-        when it is not the default ``"delta"``, ``height_scan`` only when set)."""
+        when it is not the default ``"delta"``, ``residual_scale_z`` and ``height_scan`` only when
+        set)."""
         d: dict[str, Any] = {}
         for f in fields(self):
             value = getattr(self, f.name)
             if f.name == "param_action" and value == "delta":
                 continue  # the default, written only when it is not: records made before it stay bitwise
+            if f.name == "residual_scale_z" and value is None:
+                continue  # as above
             if f.name == "height_scan":
                 if value is not None:
                     d[f.name] = value.to_dict()

@@ -14,6 +14,8 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import NamedTuple
 
+import numpy as np
+
 from quadctl.envs.config import EnvConfig
 from quadctl.envs.rewards import RewardWeights
 from quadctl.errors import ConfigError
@@ -42,6 +44,8 @@ class EnvScaling(NamedTuple):
             reach, the cycle time with ``sqrt(h)``; or offsets, half the robot's range.
         residual_scale: foot residual per unit action [m] (``EnvConfig.residual_scale`` times the
             reach ratio).
+        residual_scale_z: the vertical residual's (``EnvConfig.residual_scale_z`` times the
+            hip-height ratio; ``residual_scale`` when that is None).
         weights: the reward weights (forward and lateral terms per unit of scaled speed, the
             forward cap in scaled speed).
         start_offset: the start perturbation in x and y [m] (with the reach).
@@ -51,9 +55,15 @@ class EnvScaling(NamedTuple):
     ranges: GaitRanges
     delta_scales: dict[str, float]
     residual_scale: float
+    residual_scale_z: float
     weights: RewardWeights
     start_offset: float
     hip_height: float
+
+    @property
+    def residual_bounds(self) -> np.ndarray:
+        """(12,) foot residual per unit action of each component, leg-major ``(x, y, z)`` [m]."""
+        return np.tile([self.residual_scale, self.residual_scale, self.residual_scale_z], 4)
 
 
 def env_robot(config: EnvConfig, robot: Robot | None, owner: str) -> Robot:
@@ -91,6 +101,9 @@ def robot_scaling(config: EnvConfig, robot: Robot) -> EnvScaling:
         ranges=ranges,
         delta_scales=param_action_scales(config, ranges, factors),
         residual_scale=config.residual_scale * s.reach,
+        residual_scale_z=config.residual_scale * s.reach
+        if config.residual_scale_z is None
+        else config.residual_scale_z * s.height,
         weights=weights,
         start_offset=START_OFFSET * s.reach,
         hip_height=robot.nominal_hip_height,

@@ -338,6 +338,7 @@ class QuadrupedWalkEnv(gym.Env):
             params=config.gait,
             ranges=self.ranges,
             residual_scale=self.scaling.residual_scale,
+            residual_scale_z=self.scaling.residual_scale_z,
             command_config=None if config.commands is None else config.commands.command_config(),
             param_action=config.param_action,
         )
@@ -347,6 +348,7 @@ class QuadrupedWalkEnv(gym.Env):
         adapted = config.adapted_params
         self._n_deltas = len(adapted)
         self._delta_scale_list = [self.scaling.delta_scales[n] for n in adapted]
+        self._residual_bound_list = self.scaling.residual_bounds.tolist()
         #: Builds the observation of ``config.observation`` (shared with :mod:`quadctl.deploy`).
         self.observation_layout = ObservationLayout(config, self.ranges)
         self._scan_points, self._scan_reference = scan_geometry(
@@ -400,11 +402,10 @@ class QuadrupedWalkEnv(gym.Env):
         if not math.isfinite(sum(values)) and not np.isfinite(a).all():
             bad = np.flatnonzero(~np.isfinite(a.ravel())).tolist()
             raise ActionError(f"action holds NaN or infinite values at indices {bad}")
-        scale = self.scaling.residual_scale
         clipped = [-1.0 if v < -1.0 else 1.0 if v > 1.0 else v for v in values]
         n = self._n_deltas
         deltas = [v * s for v, s in zip(clipped[:n], self._delta_scale_list, strict=True)] if n else None
-        return deltas, [v * scale for v in clipped[n:]]
+        return deltas, [v * s for v, s in zip(clipped[n:], self._residual_bound_list, strict=True)]
 
     # ------------------------------------------------------------------ observation
     def height_scan(self, r: SensorReading) -> np.ndarray | None:
