@@ -122,7 +122,7 @@ def test_vertical_residual_scale_reaches_the_controller_and_its_clamp():
     # environment's scaling and in the controller's clamp alike.
     env = make_env(EnvConfig(residual_scale_z=0.04, terrain=TerrainConfig(world="flat")))
     env.reset(seed=0)
-    deltas, residuals = env._split_action(np.ones(16))
+    _, residuals = env._split_action(np.ones(16))
     assert residuals == [0.01, 0.01, 0.04] * 4
     env.controller.apply_action(None, np.full((4, 3), 0.5))
     assert env.controller._residuals() == [0.01, 0.01, 0.04] * 4
