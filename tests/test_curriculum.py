@@ -115,6 +115,15 @@ def test_select_checkpoint_validates_a_curriculum_run_on_each_of_its_kinds(tmp_p
     )
     run_dir = tmp_path / "cur"
     train(config, run_dir, progress_bar=False)
+    # The run logged where its robots were: each kind's mean level, within the curriculum's levels.
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    (events,) = (run_dir / "tensorboard").rglob("events.out.tfevents.*")
+    log = EventAccumulator(str(events))
+    log.Reload()
+    for kind in CUR.kinds:
+        values = [e.value for e in log.Scalars(f"curriculum/{kind}_level")]
+        assert values and all(0.0 <= v <= CUR.max_level for v in values)
     select = load_script("training/select_checkpoint.py")
     assert select.main([str(run_dir), "--trials", "2", "--seconds", "0.5"]) == 0
     record = json.loads((run_dir / "selection.json").read_text())
@@ -125,3 +134,28 @@ def test_select_checkpoint_validates_a_curriculum_run_on_each_of_its_kinds(tmp_p
     parts = row["per_terrain"].values()
     assert row["trials"] == 4 and row["falls"] == sum(p["falls"] for p in parts)
     assert row["distance_mean"] == pytest.approx(np.mean([p["distance_mean"] for p in parts]))
+
+
+def test_the_training_log_reads_each_kinds_mean_level_through_any_vec_env():
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from quadctl.envs.batched import BatchedWalkVecEnv
+    from quadctl.envs.curriculum import mean_levels
+    from quadctl.training.callbacks import curriculum_states
+
+    assert np.isnan(list(mean_levels([None, None], CUR.kinds).values())).all()
+    states = [CurriculumState({"stairs_up": 1, "slopes": 4}), None, CurriculumState({"stairs_up": 2, "slopes": 0})]
+    assert mean_levels(states, CUR.kinds) == {"stairs_up": 1.5, "slopes": 2.0}
+    config = EnvConfig(terrain=curriculum_terrain(CUR), episode_seconds=1.0, randomize=True)
+    batched = BatchedWalkVecEnv(config, 3, n_threads=1)
+    single = DummyVecEnv([lambda: make_env(config) for _ in range(3)])
+    levels = []
+    for venv in (batched, single):
+        venv.seed(11)
+        wrapped = VecNormalize(venv)
+        wrapped.reset()
+        states = curriculum_states(wrapped)
+        assert len(states) == 3 and all(isinstance(s, CurriculumState) for s in states)
+        levels.append([s.levels for s in states])
+    assert levels[0] == levels[1]  # the same members, whichever VecEnv steps them
+    batched.close()

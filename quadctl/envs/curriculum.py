@@ -16,6 +16,7 @@ legged_gym's rule, on quadctl's courses (:class:`Curriculum` holds its settings,
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -108,3 +109,10 @@ class CurriculumState:
         """Draw the next episode's kind; returns it with its level."""
         self.kind = curriculum.kinds[int(rng.integers(len(curriculum.kinds)))]
         return self.kind, self.levels[self.kind]
+
+
+def mean_levels(states: Iterable[CurriculumState | None], kinds: Sequence[str]) -> dict[str, float]:
+    """The mean current level of each of ``kinds`` over the environments' curriculum states (those
+    not started yet, None, left out; NaN for every kind when none has started)."""
+    started = [s for s in states if s is not None]
+    return {k: float(np.mean([s.levels[k] for s in started])) if started else float("nan") for k in kinds}

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
+from quadctl.envs.curriculum import CurriculumState, mean_levels
 from quadctl.evaluation import evaluate_row, trial_specs
 from quadctl.fileio import write_json_atomic
 from quadctl.training.checkpoints import save_checkpoint
@@ -33,6 +34,16 @@ def validation_row(config: TrainConfig, policy) -> tuple[float, float, float]:
     )
 
 
+def curriculum_states(venv) -> list[CurriculumState | None]:
+    """Each training environment's curriculum state (None where not started), through any VecEnv
+    wrapper: the batched environment's members, or each environment of a Dummy/SubprocVecEnv."""
+    while hasattr(venv, "venv"):  # VecNormalize and the like
+        venv = venv.venv
+    if hasattr(venv, "terrains"):  # BatchedWalkVecEnv
+        return [t.curriculum for t in venv.terrains]
+    return [t.curriculum for t in venv.get_attr("terrain")]
+
+
 def run_timing(run_dir: Path, state: RunState, session: SessionLog, env_steps: int, complete: bool) -> dict:
     """The content of ``timing.json``: the wall time actually spent (the earlier sessions', from
     the session log, plus this one's so far), the steps, their rate, the sessions and the curve."""
@@ -53,8 +64,9 @@ def run_timing(run_dir: Path, state: RunState, session: SessionLog, env_steps: i
 
 
 class RunCallback(BaseCallback):
-    """At the end of every rollout: a learning-curve row and, every ``eval_every`` steps, a
-    validation evaluation (logged as ``eval/*``). At the start of the first rollout after every
+    """At the end of every rollout: a learning-curve row, under a curriculum each kind's mean level
+    (logged as ``curriculum/<kind>_level``), and, every ``eval_every`` steps, a validation
+    evaluation (logged as ``eval/*``). At the start of the first rollout after every
     ``checkpoint_every`` steps (so after the PPO update of the data collected so far): a checkpoint
     holding the curve and the timing, with both also written beside it.
 
@@ -110,6 +122,10 @@ class RunCallback(BaseCallback):
             self.logger.record("eval/speed_mean", row.eval_speed_mean)
             self.logger.record("eval/falls", row.eval_falls)
             self.next_eval += c.eval_every
+        cur = c.env.terrain.curriculum
+        if cur is not None:  # where the robots are: each kind's mean level over the environments
+            for kind, level in mean_levels(curriculum_states(self.model.get_env()), cur.kinds).items():
+                self.logger.record(f"curriculum/{kind}_level", level)
         state.curve.append(asdict(row))
 
     def _on_rollout_start(self) -> None:
