@@ -175,3 +175,15 @@ def path_or_none(text: str) -> Path | None:
     if not p.exists():
         raise argparse.ArgumentTypeError(f"{text!r}: no such file or directory; allowed: an existing path or 'none'")
     return p
+
+
+def add_workers_argument(p: argparse.ArgumentParser, jobs: str = "the jobs") -> None:
+    """``--workers N``: run ``jobs`` on N processes of this machine
+    (:class:`quadctl.parallel.ProcessExecutor`); 1, the default, runs them in this process. For
+    :func:`quadctl.parallel.make_executor` with ``--ray``, which it excludes."""
+    p.add_argument(
+        "--workers",
+        type=positive_int,
+        default=1,
+        help=f"run {jobs} on this many processes of this machine (default 1: in this process; not with --ray)",
+    )

@@ -1,8 +1,9 @@
 """Running independent jobs (training seeds, evaluation rows, checkpoints) locally or on Ray.
 
 An :class:`Executor` maps a module-level function over picklable jobs. :class:`LocalExecutor`
-runs them one after the other in this process; :class:`RayExecutor` submits each as a Ray task,
-to a local Ray instance or to any Ray cluster (``address``). Ray is an optional extra
+runs them one after the other in this process; :class:`ProcessExecutor` on a pool of worker
+processes of this machine (the standard library's, no extra needed); :class:`RayExecutor` submits
+each as a Ray task, to a local Ray instance or to any Ray cluster (``address``). Ray is an optional extra
 (``pip install quadctl[ray]``): nothing here imports it until a :class:`RayExecutor` is made.
 
 Jobs carry their data (configurations as dictionaries, policy files as bytes), not paths, and a
@@ -45,6 +46,33 @@ class LocalExecutor:
         return [fn(job) for job in jobs]
 
 
+class ProcessExecutor:
+    """Runs the jobs on ``workers`` processes of this machine (started with ``spawn``: a fresh
+    interpreter each, so no thread pool or MuJoCo state of this process is copied), kept for the
+    executor's life. Results in job order, the same as :class:`LocalExecutor`'s: every job is
+    deterministic in its data."""
+
+    def __init__(self, workers: int) -> None:
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise ConfigError("ProcessExecutor", "workers", workers, "an integer >= 1")
+        self.workers = workers
+        self._pool = None
+
+    def map(self, fn: Callable[[T], R], jobs: Sequence[T], cpus_per_job: int = 1) -> list[R]:
+        if self._pool is None:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
+        return list(self._pool.map(fn, jobs))
+
+    def shutdown(self) -> None:
+        """Stop the worker processes."""
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
+
 class RayExecutor:
     """Runs each job as a Ray task.
 
@@ -80,13 +108,17 @@ class RayExecutor:
         self._ray.shutdown()
 
 
-def make_executor(ray: str | None) -> LocalExecutor | RayExecutor:
-    """The executor of a command line's ``--ray`` value: None (not given) runs locally, ``"local"``
-    starts a local Ray instance, anything else is a Ray cluster address."""
+def make_executor(ray: str | None, workers: int = 1) -> LocalExecutor | ProcessExecutor | RayExecutor:
+    """The executor of a command line's ``--ray`` and ``--workers`` values: ``ray`` None (not
+    given) runs locally, in this process (``workers`` 1) or on ``workers`` processes; ``"local"``
+    starts a local Ray instance, anything else is a Ray cluster address (``workers`` must be 1:
+    Ray places the jobs)."""
     if ray is None:
-        return LocalExecutor()
+        return LocalExecutor() if workers == 1 else ProcessExecutor(workers)
     if not isinstance(ray, str) or not ray:
         raise ConfigError("make_executor", "ray", ray, "None, 'local' or a Ray address")
+    if workers != 1:
+        raise ConfigError("make_executor", "workers", workers, "1 with Ray (Ray places the jobs on its CPUs)")
     return RayExecutor(None if ray == "local" else ray)
 
 

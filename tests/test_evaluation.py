@@ -158,3 +158,10 @@ def test_evaluate_suite_through_evaluate_py_writes_every_row(tmp_path):
     }
     table = (tmp_path / "s.md").read_text()
     assert "| stairs_up | 2 | Perceptive adaptive RL |" in table and (tmp_path / "s.png").stat().st_size > 0
+    # On two worker processes: the same rows (level 1 again), bitwise.
+    two = tmp_path / "suite_workers.json"
+    argv_two = [a if a != str(out) else str(two) for a in argv]
+    argv_two[argv_two.index("--levels") : argv_two.index("--trials")] = ["--levels", "1"]
+    assert script.main([*argv_two, "--workers", "2"]) == 0
+    rows_two = json.loads(two.read_text())["rows"]
+    assert rows_two == [r for r in record["rows"] if r["level"] == 1]

@@ -16,7 +16,8 @@ from conftest import REPO_ROOT
 
 from quadctl.envs import EnvConfig, TerrainConfig
 from quadctl.evaluation import evaluate_row, trial_specs
-from quadctl.parallel import LocalExecutor, make_executor, pack_directory, unpack_directory
+from quadctl.errors import ConfigError
+from quadctl.parallel import LocalExecutor, ProcessExecutor, make_executor, pack_directory, unpack_directory
 from quadctl.training import TrainConfig
 from quadctl.training.fanout import RowJob, evaluate_rows, train_seeds
 
@@ -78,6 +79,30 @@ def test_row_jobs_give_the_rows_of_a_direct_evaluation():
     # The same numbers (NaN fields, such as a completion rate without a finish line, compare equal here).
     np.testing.assert_equal(asdict(row), asdict(direct))
     assert len(trials) == 2
+
+
+def test_worker_processes_give_the_rows_of_this_process_in_job_order():
+    env = EnvConfig().for_trials(1.0, seeds=(10_000, 10_001))
+    jobs = [
+        RowJob(env.to_dict(), None, trial_specs([seed], 1, 5000), 1.0, "Baseline", f"validation {seed}")
+        for seed in (10_000, 10_001, 10_000)
+    ]
+    here = evaluate_rows(jobs, LocalExecutor())
+    executor = make_executor(None, workers=2)
+    assert isinstance(executor, ProcessExecutor) and isinstance(make_executor(None, workers=1), LocalExecutor)
+    try:
+        there = evaluate_rows(jobs, executor)
+    finally:
+        executor.shutdown()
+    assert [r.terrain for r, _ in there] == [f"validation {s}" for s in (10_000, 10_001, 10_000)]
+    for (a, ta), (b, tb) in zip(here, there, strict=True):
+        np.testing.assert_equal(asdict(a), asdict(b))  # bitwise: each job is deterministic in its data
+        np.testing.assert_equal([asdict(t) for t in ta], [asdict(t) for t in tb])
+    assert asdict(there[0][0])["distance_mean"] != asdict(there[1][0])["distance_mean"]  # different terrains
+    with pytest.raises(ConfigError, match="workers = 0"):
+        ProcessExecutor(0)
+    with pytest.raises(ConfigError, match="1 with Ray"):
+        make_executor("local", workers=2)
 
 
 def test_train_ppo_seeds_on_a_local_ray_instance(tmp_path):

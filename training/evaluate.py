@@ -38,7 +38,15 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int, path_or_none, positive_float, positive_int
+from quadctl.cli import (
+    ArgumentParser,
+    add_workers_argument,
+    command,
+    nonnegative_int,
+    path_or_none,
+    positive_float,
+    positive_int,
+)
 from quadctl.envs.config import EnvConfig
 from quadctl.envs.walk import QuadrupedWalkEnv
 from quadctl.evaluation import Policy, RowSummary, TrialResult, evaluate_row, plot_traces, trial_specs, write_video
@@ -144,6 +152,7 @@ def main(argv: list[str] | None = None) -> int:
         help="write a ROS 2 bag (MCAP, simulated time) of the first trial of every row into DIR/<row>, e.g. "
         "DIR/0_baseline_flat; runs the rows in this process (needs pip install quadctl[ros2]; not with --ray)",
     )
+    add_workers_argument(p, "the rows")
     args = p.parse_args(argv)
     if args.normalize is not None and not args.normalize.is_file():
         p.error(f"--normalize {args.normalize}: no such file")
@@ -226,7 +235,7 @@ def main(argv: list[str] | None = None) -> int:
     ]
     remote = [k for k in range(len(plan)) if k not in local]
     results: dict[int, tuple[RowSummary, list[TrialResult]]] = dict(
-        zip(remote, evaluate_rows([jobs[k] for k in remote], make_executor(args.ray)), strict=True)
+        zip(remote, evaluate_rows([jobs[k] for k in remote], make_executor(args.ray, args.workers)), strict=True)
     )
     if any(plan[k][3] is not None for k in local):
         import torch

@@ -30,7 +30,15 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int, path_or_none, positive_float, positive_int
+from quadctl.cli import (
+    ArgumentParser,
+    add_workers_argument,
+    command,
+    nonnegative_int,
+    path_or_none,
+    positive_float,
+    positive_int,
+)
 from quadctl.envs.config import EnvConfig
 from quadctl.envs.randomization import PERTURBATIONS
 from quadctl.evaluation import RowSummary, trial_specs
@@ -105,6 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--ray", nargs="?", const="local", metavar="ADDRESS", help="run the rows as Ray tasks (local or at ADDRESS)"
     )
+    add_workers_argument(p, "the rows")
     args = p.parse_args(argv)  # --trials and --seconds: positive_int and positive_float check them
     seeds = list(range(args.terrain_seed_start, args.terrain_seed_start + args.trials))
     check_split("evaluate_perturbations.py", "--terrain-seed-start", seeds, "test")
@@ -133,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
             config = trials_env.replace(randomization=PERTURBATIONS[condition])
             jobs.append(RowJob(config.to_dict(), files, specs, args.seconds, label, condition))
     print(f"{len(controllers)} controllers x {len(conditions)} conditions, {args.trials} trials x {args.seconds:g} s")
-    results = evaluate_rows(jobs, make_executor(args.ray))
+    results = evaluate_rows(jobs, make_executor(args.ray, args.workers))
     rows = [row for row, _ in results]
     nominal = {r.controller: r.distance_mean for r in rows if r.terrain == "nominal"}
     for r in rows:

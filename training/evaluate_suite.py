@@ -17,7 +17,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, command, path_or_none, positive_float, positive_int
+from quadctl.cli import ArgumentParser, add_workers_argument, command, path_or_none, positive_float, positive_int
 from quadctl.gait import GaitParams, load_gait
 from quadctl.parallel import make_executor
 from quadctl.suite import SUITE_LEVELS
@@ -67,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
         if path is not None:  # a missing path was refused by path_or_none
             policies[name] = load_policy(Path(path))
     rows, missing = run_suite(
-        args.kinds, args.levels, args.trials, args.seconds, gaits, policies, make_executor(args.ray)
+        args.kinds, args.levels, args.trials, args.seconds, gaits, policies, make_executor(args.ray, args.workers)
     )
     meta = {
         "trials": args.trials,
@@ -108,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--trials", type=positive_int, default=20, help="trials per row")
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per trial")
     p.add_argument("--ray", nargs="?", const="local", metavar="ADDRESS", help="run the rows as Ray tasks")
+    add_workers_argument(p, "the rows")
     add_arguments(p)
     return run(p.parse_args(argv))
 

@@ -23,7 +23,7 @@ import sys
 import time
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int
+from quadctl.cli import ArgumentParser, add_workers_argument, command, nonnegative_int
 from quadctl.envs.config import EnvConfig
 from quadctl.fileio import write_json_atomic
 from quadctl.gait import GaitRanges, save_gait
@@ -65,6 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--ray", nargs="?", const="local", metavar="ADDRESS", help="run the rows as Ray tasks (local or at ADDRESS)"
     )
+    add_workers_argument(p, "the rows")
     args = p.parse_args(argv)
     own = args.robot == "quadctl"
     out = args.out if args.out is not None else GAIT_DIR if own else GAIT_DIR / args.robot
@@ -72,7 +73,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.json_dir is None and not own:
         json_dir = json_dir / args.robot
     robot = load_robot(args.robot)
-    executor = make_executor(args.ray)
+    executor = make_executor(args.ray, args.workers)
     config = SearchConfig(seed=args.seed)
     for kind in args.kinds:
         for level in args.levels:

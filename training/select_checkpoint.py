@@ -52,7 +52,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int, positive_float, positive_int
+from quadctl.cli import ArgumentParser, add_workers_argument, command, nonnegative_int, positive_float, positive_int
 from quadctl.command_tracking import (
     STAND_SECONDS,
     TARGET_STAND_DISPLACEMENT,
@@ -232,6 +232,7 @@ def main(argv: list[str] | None = None) -> int:
         metavar="ADDRESS",
         help="evaluate the checkpoints as Ray tasks: a local instance, or the cluster at ADDRESS",
     )
+    add_workers_argument(p, "the checkpoints' trials")
     args = p.parse_args(argv)
 
     config = read_run_config(args.run_dir)
@@ -281,7 +282,7 @@ def main(argv: list[str] | None = None) -> int:
         # trials summed, the mean distance over all trials, the smallest distance) and keeps each.
         envs = config.env.validation_envs(args.seconds, tuple(seeds))
         specs = trial_specs(seeds, len(seeds), RESET_SEED_START)
-        executor = make_executor(args.ray)
+        executor = make_executor(args.ray, args.workers)
         per_env = [validate_checkpoints(env, sources, specs, args.seconds, executor) for _, env in envs]
         if args.corner:  # one env (no curriculum): the same trials at the randomisation's hard corner
             corner_env = envs[0][1].replace(randomization=config.env.randomization.hardest())
