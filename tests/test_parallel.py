@@ -15,8 +15,8 @@ import yaml
 from conftest import REPO_ROOT
 
 from quadctl.envs import EnvConfig, TerrainConfig
-from quadctl.evaluation import evaluate_row, trial_specs
 from quadctl.errors import ConfigError
+from quadctl.evaluation import evaluate_row, trial_specs
 from quadctl.parallel import LocalExecutor, ProcessExecutor, make_executor, pack_directory, unpack_directory
 from quadctl.training import TrainConfig
 from quadctl.training.fanout import RowJob, evaluate_rows, train_seeds
