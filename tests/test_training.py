@@ -198,6 +198,11 @@ def test_config_validation_and_presets():
     assert lifting.env.residual_scale_z == 0.04 and perceptive.env.residual_scale_z is None
     assert lifting.env.replace(residual_scale_z=None) == perceptive.env
     assert lifting.to_dict() | {"env": None} == perceptive.to_dict() | {"env": None}
+    # The fall experiment is the lifting preset with a dearer fall, nothing else.
+    dear = load_config(str(REPO_ROOT / "training/experiments/curriculum_perceptive_z_fall.yaml"))
+    assert dict(dear.env.reward_weights) == {"fall": -250_000.0} and not lifting.env.reward_weights
+    assert dear.env.replace(reward_weights=()) == lifting.env
+    assert dear.to_dict() | {"env": None} == lifting.to_dict() | {"env": None}
     # The deployable preset is the shipped deployable policy's recipe: offsets over the searched gait.
     deployable = load_config("deployable")
     from quadctl.gait import PARAM_NAMES, load_gait
