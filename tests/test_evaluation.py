@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from quadctl.envs import AdaptiveGaitEnv
+from quadctl.errors import UsageError
 from quadctl.evaluation import GRAVITY, RowSummary, TrialResult, run_trial, zero_policy
 
 
@@ -158,10 +159,18 @@ def test_evaluate_suite_through_evaluate_py_writes_every_row(tmp_path):
     }
     table = (tmp_path / "s.md").read_text()
     assert "| stairs_up | 2 | Perceptive adaptive RL |" in table and (tmp_path / "s.png").stat().st_size > 0
-    # On two worker processes: the same rows (level 1 again), bitwise.
+    # On two worker processes: the same rows (level 1 again), bitwise; an extra row of the
+    # perceptive policy under another label repeats its rows.
     two = tmp_path / "suite_workers.json"
     argv_two = [a if a != str(out) else str(two) for a in argv]
     argv_two[argv_two.index("--levels") : argv_two.index("--trials")] = ["--levels", "1"]
-    assert script.main([*argv_two, "--workers", "2"]) == 0
+    extra = ["--extra-model", f"Again={REPO_ROOT / 'policies' / 'adaptive_suite_perceptive'}"]
+    assert script.main([*argv_two, "--workers", "2", *extra]) == 0
     rows_two = json.loads(two.read_text())["rows"]
-    assert rows_two == [r for r in record["rows"] if r["level"] == 1]
+    level_1 = [r for r in record["rows"] if r["level"] == 1]
+    assert rows_two[:-1] == level_1
+    assert rows_two[-1] == {**level_1[-1], "controller": "Again"}
+    with pytest.raises(UsageError, match="the label is taken"):
+        script.main.__wrapped__(
+            [*argv_two, "--extra-model", f"CasADi gait={REPO_ROOT / 'policies' / 'adaptive_suite'}"]
+        )

@@ -7,8 +7,9 @@
 Rows per kind and level on test terrains: the default gait, the tuned fixed gait
 (gaits/search/, training/search_gait.py), the CasADi gait (gaits/casadi/, examples/tune_gait.py
 --suite), and the learned policies (--model, the blind adaptive policy; --perceptive-model, one
-with a height scan; --residual-model). Writes JSON, a Markdown table and a PNG with the 95 %
-intervals (quadctl.suite_report). ``training/evaluate.py --suite`` runs this script.
+with a height scan; --residual-model; --extra-model LABEL=PATH, any number, each a row LABEL).
+Writes JSON, a Markdown table and a PNG with the 95 % intervals (quadctl.suite_report).
+``training/evaluate.py --suite`` runs this script.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import sys
 from pathlib import Path
 
 from quadctl.cli import ArgumentParser, add_workers_argument, command, path_or_none, positive_float, positive_int
+from quadctl.errors import UsageError
 from quadctl.gait import GaitParams, load_gait
 from quadctl.parallel import make_executor
 from quadctl.suite import SUITE_LEVELS
@@ -49,6 +51,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--suite-plot", type=Path, default=Path("runs/suite.png"), help="where to write the plot")
 
 
+def labelled_path(text: str) -> tuple[str, Path]:
+    """``LABEL=PATH`` (an existing path) as (label, path), for ``--extra-model``."""
+    label, sep, path = text.partition("=")
+    if not sep or not label.strip() or not path:
+        raise argparse.ArgumentTypeError(f"{text!r}: allowed: LABEL=PATH, e.g. 'Perceptive, z 4 cm=runs/X/selected'")
+    if not Path(path).exists():
+        raise argparse.ArgumentTypeError(f"{text!r}: {path}: no such file or directory")
+    return label.strip(), Path(path)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the suite with parsed arguments (model, perceptive_model, residual_model, trials,
     seconds, ray and the suite's own options)."""
@@ -66,6 +78,11 @@ def run(args: argparse.Namespace) -> int:
     for name, path in rows_of:
         if path is not None:  # a missing path was refused by path_or_none
             policies[name] = load_policy(Path(path))
+    for name, path in getattr(args, "extra_model", None) or []:
+        if name in policies or name in gaits:
+            taken = [*gaits, *policies]
+            raise UsageError(f"--extra-model {name}={path}: the label is taken; taken labels: {taken}")
+        policies[name] = load_policy(path)
     rows, missing = run_suite(
         args.kinds, args.levels, args.trials, args.seconds, gaits, policies, make_executor(args.ray, args.workers)
     )
@@ -104,6 +121,13 @@ def main(argv: list[str] | None = None) -> int:
         type=path_or_none,
         default=None,
         help="a residual-only policy for a side-by-side row (default: none)",
+    )
+    p.add_argument(
+        "--extra-model",
+        type=labelled_path,
+        action="append",
+        metavar="LABEL=PATH",
+        help="one more learned policy, as rows LABEL (repeatable)",
     )
     p.add_argument("--trials", type=positive_int, default=20, help="trials per row")
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per trial")
