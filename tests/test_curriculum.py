@@ -52,6 +52,38 @@ def test_start_levels_and_kinds_are_drawn_from_their_ranges():
     assert kinds == {"stairs_up", "slopes"}
 
 
+def test_weights_set_how_often_each_kind_is_drawn():
+    kinds = ("bumps", "stairs_up", "slopes")
+    weighted = Curriculum(kinds=kinds, weights=(1.0, 3.0, 0.0))
+    rng = np.random.default_rng(7)
+    draws = [weighted.draw_kind(rng) for _ in range(4000)]
+    assert "slopes" not in draws  # weight 0: never
+    share = draws.count("stairs_up") / len(draws)
+    assert abs(share - 0.75) < 0.03  # 3 in 4 (binomial std 0.007)
+    # Without weights the draw is the uniform one it always was (the same random numbers).
+    plain = Curriculum(kinds=kinds)
+    a, b = np.random.default_rng(11), np.random.default_rng(11)
+    assert [plain.draw_kind(a) for _ in range(50)] == [kinds[int(b.integers(3))] for _ in range(50)]
+    # Written only when set, and read back.
+    assert "weights" not in plain.to_dict()
+    assert Curriculum(**weighted.to_dict()) == weighted
+
+
+@pytest.mark.parametrize(
+    "weights",
+    [(1.0,), (1.0, -1.0), (0.0, 0.0), "12", (1.0, float("nan"))],
+    ids=["one-for-two-kinds", "negative", "all-zero", "a-string", "nan"],
+)
+def test_bad_weights_are_refused(weights):
+    with pytest.raises(ConfigError, match="weights"):
+        Curriculum(kinds=("bumps", "slopes"), weights=weights)
+
+
+def test_a_kind_twice_is_refused():
+    with pytest.raises(ConfigError, match="each kind at most once"):
+        Curriculum(kinds=("bumps", "bumps"))
+
+
 def test_curriculum_settings_are_validated():
     with pytest.raises(UnknownNameError, match="terrain kind 'lava'"):
         Curriculum(kinds=("lava",))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import pickle
 import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -203,6 +204,19 @@ def test_config_validation_and_presets():
     assert dict(dear.env.reward_weights) == {"fall": -250_000.0} and not lifting.env.reward_weights
     assert dear.env.replace(reward_weights=()) == lifting.env
     assert dear.to_dict() | {"env": None} == lifting.to_dict() | {"env": None}
+    # The stairs experiment is the fall experiment with the stairs drawn twice as often, nothing else.
+    stairs = load_config(str(REPO_ROOT / "training/experiments/curriculum_perceptive_z_fall_stairs.yaml"))
+    cur = stairs.env.terrain.curriculum
+    assert dict(zip(cur.kinds, cur.weights, strict=True)) == {
+        "bumps": 1.0,
+        "blocks": 1.0,
+        "stairs_up": 2.0,
+        "stairs_down": 2.0,
+        "slopes": 1.0,
+    }
+    assert dear.env.terrain.curriculum.weights is None
+    assert stairs.env.replace(terrain_curriculum=replace(cur, weights=None)) == dear.env
+    assert stairs.to_dict() | {"env": None} == dear.to_dict() | {"env": None}
     # The deployable preset is the shipped deployable policy's recipe: offsets over the searched gait.
     deployable = load_config("deployable")
     from quadctl.gait import PARAM_NAMES, load_gait
