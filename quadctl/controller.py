@@ -223,6 +223,7 @@ class BaselineController:
         self._command: BodyCommand | None = None  # the command set
         self._followed: BodyCommand | None = None  # the command the gait follows (ramped towards it)
         self._ticked = False  # a tick since the last reset (else the robot stands in the neutral stance)
+        self._foot_lift: list[float] | None = None  # (12,) foothold offsets, x y z per leg (set_foot_lift)
         self.gait = TrotGait(robot, GAIT_PATTERNS[self.nominal_params.pattern].offsets)
         self.ik = WholeLegIK(robot, ik_config)
         self.params = self.nominal_params
@@ -245,6 +246,17 @@ class BaselineController:
         self._heading = None
         self._ticked = False
         self._followed = None
+        self._foot_lift = None
+
+    def set_foot_lift(self, z: np.ndarray | None) -> None:
+        """Vertical offsets (4,) [m] of the foot targets from the next tick on (body frame, added
+        after the residuals and before attitude levelling; :mod:`quadctl.footholds` computes them
+        from a terrain map), or None for none. :meth:`reset` clears them."""
+        if z is None:
+            self._foot_lift = None
+            return
+        z0, z1, z2, z3 = _finite_floats("foot lift", z, (4,))
+        self._foot_lift = [0.0, 0.0, z0, 0.0, 0.0, z1, 0.0, 0.0, z2, 0.0, 0.0, z3]
 
     @property
     def command(self) -> BodyCommand | None:
@@ -327,6 +339,8 @@ class BaselineController:
         residuals = self._residuals()
         if residuals is not None:
             p = [a + b for a, b in zip(p, residuals, strict=True)]
+        if self._foot_lift is not None:
+            p = [a + b for a, b in zip(p, self._foot_lift, strict=True)]
         if body_rpy is not None and self.attitude_gain > 0.0:
             p = _rotate_rows_rp(p, self.attitude_gain * roll, self.attitude_gain * pitch)
         return self._solve(np.array(p).reshape(4, 3), np.array(swing), np.array(leg_phase))
@@ -373,6 +387,8 @@ class BaselineController:
         residuals = self._residuals()
         if residuals is not None:
             p = [a + b for a, b in zip(p, residuals, strict=True)]
+        if self._foot_lift is not None:
+            p = [a + b for a, b in zip(p, self._foot_lift, strict=True)]
         if body_rpy is not None and self.attitude_gain > 0.0:
             p = _rotate_rows_rp(p, self.attitude_gain * roll, self.attitude_gain * pitch)
         return self._solve(np.array(p).reshape(4, 3), np.array(swing), np.array(leg_phase))

@@ -283,6 +283,16 @@ class Simulation:
         d = self.data
         return float(np.abs(d.actuator_force[self._act] * d.qvel[self._vadr]).sum())
 
+    def feet_xy(self) -> np.ndarray:
+        """(4, 2) the feet's horizontal world positions [m], as the foot-position sensors last
+        measured them (at the last physics step; no forward pass)."""
+        return self.data.sensordata[self._foot_pos_adr].reshape(4, 3)[:, :2]
+
+    @property
+    def qpos_xy(self) -> np.ndarray:
+        """(2,) live view of the free joint's horizontal position in ``qpos`` [m]."""
+        return self.data.qpos[self._root_qadr : self._root_qadr + 2]
+
     @property
     def qpos_quat(self) -> np.ndarray:
         """(4,) live view of the free joint's orientation in ``qpos`` [w, x, y, z] (as integrated,

@@ -25,6 +25,7 @@ import numpy as np
 from quadctl.envs.config import EnvConfig
 from quadctl.evaluation import RowSummary, trial_specs
 from quadctl.fileio import atomic_path, write_json_atomic, write_text_atomic
+from quadctl.footholds import Footholds
 from quadctl.gait import GaitParams
 from quadctl.parallel import Executor
 from quadctl.splits import split_seeds
@@ -54,9 +55,11 @@ def suite_jobs(
     seconds: float,
     gaits: dict[str, Callable[[str, int], GaitParams | None]],
     policies: dict[str, TrainedPolicy],
+    footholds: dict[str, Footholds] | None = None,
 ) -> tuple[list[tuple[str, str, int]], list[RowJob], list[str]]:
     """The rows to run: (controller, kind, level) keys, their jobs, and the rows that could not be
-    built (a fixed gait not searched or tuned yet), as messages."""
+    built (a fixed gait not searched or tuned yet), as messages. ``footholds``: the fixed-gait rows
+    (by name) that walk with foothold heights from the terrain map, and their settings."""
     seeds = list(split_seeds("test", trials))
     specs = trial_specs(seeds, trials, RESET_SEED_START)
     keys, jobs, missing = [], [], []
@@ -69,6 +72,8 @@ def suite_jobs(
                     missing.append(f"{name} on {kind} L{level}: no gait file")
                     continue
                 env = suite_env(EnvConfig(gait=gait), kind, level, tuple(seeds), seconds)
+                if footholds and name in footholds:
+                    env = env.replace(footholds=footholds[name])
                 keys.append((name, kind, level))
                 jobs.append(RowJob(env.to_dict(), None, specs, seconds, name, f"{kind} L{level}"))
             for name, policy in policies.items():
@@ -86,9 +91,10 @@ def run_suite(
     gaits: dict[str, Callable[[str, int], GaitParams | None]],
     policies: dict[str, TrainedPolicy],
     executor: Executor,
+    footholds: dict[str, Footholds] | None = None,
 ) -> tuple[list[SuiteRow], list[str]]:
     """Run every row (see :func:`suite_jobs`) on ``executor``."""
-    keys, jobs, missing = suite_jobs(kinds, levels, trials, seconds, gaits, policies)
+    keys, jobs, missing = suite_jobs(kinds, levels, trials, seconds, gaits, policies, footholds)
     results = evaluate_rows(jobs, executor)
     rows = [SuiteRow(c, k, lv, summary) for (c, k, lv), (summary, _) in zip(keys, results, strict=True)]
     return rows, missing

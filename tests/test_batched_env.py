@@ -141,6 +141,35 @@ def test_members_follow_the_curriculum_as_single_environments(observation, scan)
     batched.close()
 
 
+def test_members_place_their_feet_as_single_environments():
+    from dataclasses import replace
+
+    from quadctl.envs.curriculum import Curriculum
+    from quadctl.footholds import Footholds
+    from quadctl.suite import curriculum_terrain
+
+    # Steps 0.3 m ahead of the start, so that the feet meet them within the short episodes.
+    cur = Curriculum(kinds=("stairs_up", "stairs_down", "blocks"), start_level=3)
+    terrain = replace(curriculum_terrain(cur), pad=0.3)
+    config = EnvConfig(terrain=terrain, episode_seconds=1.2, randomize=True, footholds=Footholds())
+    batched, single = _pair(config, 4, 2)
+    np.testing.assert_array_equal(batched.reset(), single.reset())
+    rng = np.random.default_rng(2)
+    lifted = 0.0
+    for _ in range(160):  # 60 steps an episode: two and a half episodes each
+        actions = rng.uniform(-1, 1, size=(4, 16)).astype(np.float32)
+        ob, _, db, _ = batched.step(actions)
+        os_, _, ds, _ = single.step(actions)
+        np.testing.assert_array_equal(ob, os_)
+        np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
+        np.testing.assert_array_equal(db, ds)
+        lifted = max(lifted, float(np.abs(batched.controller._foot_lift).max()))
+    assert lifted > 0.02, lifted  # the feet met the steps
+    for i, env in enumerate(single.envs):
+        np.testing.assert_array_equal(batched.footholds.stance[i], env.unwrapped.footholds.stance[0])
+    batched.close()
+
+
 def test_members_follow_commands_randomisation_and_pushes_as_single_environments():
     from quadctl.envs.command_sampling import CommandSampling
     from quadctl.envs.randomization import Randomization

@@ -9,6 +9,7 @@ from conftest import load_script
 
 from quadctl.envs.config import EnvConfig
 from quadctl.evaluation import selection_key
+from quadctl.footholds import Footholds
 from quadctl.gait import PARAM_NAMES, GaitRanges, load_gait
 from quadctl.gait_search import SearchConfig, search_gait
 from quadctl.parallel import LocalExecutor
@@ -66,3 +67,29 @@ def test_search_gait_script_writes_the_robots_own_files(tmp_path, monkeypatch):
     go1 = GaitRanges.for_robot(load_robot("go1"))
     assert go1.body_height.min <= gait.body_height <= go1.body_height.max
     assert (records / "bumps_L3.json").is_file()
+
+
+def test_search_gait_script_searches_with_footholds(tmp_path, monkeypatch):
+    import json
+
+    import yaml
+
+    script = load_script("training/search_gait.py")
+    monkeypatch.setattr(script, "SearchConfig", lambda seed: SearchConfig(**{**vars(TINY), "seed": seed}))
+    bases = []
+
+    def spy(base, *args, **kwargs):
+        bases.append(base)
+        return search_gait(base, *args, **kwargs)
+
+    monkeypatch.setattr(script, "search_gait", spy)
+    out, records = tmp_path / "gaits", tmp_path / "records"
+    argv = ["--footholds", "--kinds", "stairs_up", "--levels", "1", "--json-dir", str(records), "--out", str(out)]
+    assert script.main(argv) == 0
+    assert [b.footholds for b in bases] == [Footholds()]  # every candidate walked with footholds
+    assert json.loads((records / "stairs_up_L1.json").read_text())["source"]["footholds"] == Footholds().to_dict()
+    assert yaml.safe_load((out / "stairs_up_L1.yaml").read_text())["name"] == "search_footholds_stairs_up_L1"
+    # Without the flag the search walks blind, and the default directories are the blind ones.
+    assert script.main(argv[1:]) == 0
+    assert bases[-1].footholds is None
+    assert script.FOOTHOLD_GAIT_DIR == script.GAIT_DIR.parent / "search_footholds"

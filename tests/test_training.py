@@ -204,6 +204,10 @@ def test_config_validation_and_presets():
     assert dict(dear.env.reward_weights) == {"fall": -250_000.0} and not lifting.env.reward_weights
     assert dear.env.replace(reward_weights=()) == lifting.env
     assert dear.to_dict() | {"env": None} == lifting.to_dict() | {"env": None}
+    shipped_dear = REPO_ROOT / "policies" / "adaptive_suite_perceptive_z_fall"
+    if (shipped_dear / "policy" / "env.json").is_file():  # the shipped headline suite policy is that run
+        assert read_run_config(shipped_dear) == dear
+        assert load_policy(shipped_dear).env == dear.env
     # The stairs experiment is the fall experiment with the stairs drawn twice as often, nothing else.
     stairs = load_config(str(REPO_ROOT / "training/experiments/curriculum_perceptive_z_fall_stairs.yaml"))
     cur = stairs.env.terrain.curriculum

@@ -6,7 +6,9 @@
 
 Rows per kind and level on test terrains: the default gait, the tuned fixed gait
 (gaits/search/, training/search_gait.py), the CasADi gait (gaits/casadi/, examples/tune_gait.py
---suite), and the learned policies (--model, the blind adaptive policy; --perceptive-model, one
+--suite), the tuned fixed gait with foothold heights from the terrain map
+(gaits/search_footholds/, training/search_gait.py --footholds; --no-footholds leaves it out), and
+the learned policies (--model, the blind adaptive policy; --perceptive-model, one
 with a height scan; --residual-model; --extra-model LABEL=PATH, any number, each a row LABEL).
 Writes JSON, a Markdown table and a PNG with the 95 % intervals (quadctl.suite_report).
 ``training/evaluate.py --suite`` runs this script.
@@ -20,6 +22,7 @@ from pathlib import Path
 
 from quadctl.cli import ArgumentParser, add_workers_argument, command, path_or_none, positive_float, positive_int
 from quadctl.errors import UsageError
+from quadctl.footholds import Footholds
 from quadctl.gait import GaitParams, load_gait
 from quadctl.parallel import make_executor
 from quadctl.suite import SUITE_LEVELS
@@ -30,6 +33,8 @@ from quadctl.training import load_policy
 REPO = Path(__file__).resolve().parent.parent
 POLICY_DIR = REPO / "policies"
 GAITS = REPO / "gaits"
+#: The row of the tuned fixed gait with foothold heights from the terrain map (EnvConfig.footholds).
+FOOTHOLD_ROW = "Tuned fixed gait + footholds"
 
 
 def _gait_files(directory: Path):
@@ -69,6 +74,10 @@ def run(args: argparse.Namespace) -> int:
         "Tuned fixed gait": _gait_files(GAITS / "search"),
         "CasADi gait": _gait_files(GAITS / "casadi"),
     }
+    footholds = {}
+    if not getattr(args, "no_footholds", False):
+        gaits[FOOTHOLD_ROW] = _gait_files(GAITS / "search_footholds")
+        footholds[FOOTHOLD_ROW] = Footholds()
     policies = {}
     rows_of = (
         ("Residual RL", args.residual_model),
@@ -84,7 +93,14 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"--extra-model {name}={path}: the label is taken; taken labels: {taken}")
         policies[name] = load_policy(path)
     rows, missing = run_suite(
-        args.kinds, args.levels, args.trials, args.seconds, gaits, policies, make_executor(args.ray, args.workers)
+        args.kinds,
+        args.levels,
+        args.trials,
+        args.seconds,
+        gaits,
+        policies,
+        make_executor(args.ray, args.workers),
+        footholds,
     )
     meta = {
         "trials": args.trials,
@@ -128,6 +144,11 @@ def main(argv: list[str] | None = None) -> int:
         action="append",
         metavar="LABEL=PATH",
         help="one more learned policy, as rows LABEL (repeatable)",
+    )
+    p.add_argument(
+        "--no-footholds",
+        action="store_true",
+        help=f"leave out the {FOOTHOLD_ROW!r} rows (gaits/search_footholds, training/search_gait.py --footholds)",
     )
     p.add_argument("--trials", type=positive_int, default=20, help="trials per row")
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per trial")

@@ -4,6 +4,7 @@
     python training/search_gait.py --kinds stairs_up --levels 3
     python training/search_gait.py --ray                  # the candidates' rows as Ray tasks
     python training/search_gait.py --robot go1 --kinds bumps --levels 4   # another robot
+    python training/search_gait.py --footholds --kinds stairs_up stairs_down   # with foothold heights
 
 For each kind and level, quadctl.gait_search searches the four gait parameters of the baseline
 controller in MuJoCo on training terrain seeds and picks by the checkpoint rule (fewest falls, then
@@ -15,6 +16,11 @@ evaluated row). ``training/evaluate_suite.py`` walks the chosen gaits on the tes
 ``GaitRanges.for_robot``; terrain levels are relative to its hip height) and writes into
 ``gaits/search/<robot>/`` and ``runs/gait_search/<robot>/``; ``training/evaluate.py --gait`` walks
 it beside that robot's policy.
+
+``--footholds`` searches the gait of the baseline controller with foothold heights from the
+terrain map (``EnvConfig.footholds``, quadctl.footholds, default settings) and writes into
+``gaits/search_footholds/`` and ``runs/gait_search_footholds/``: the suite's "Tuned fixed gait +
+footholds" rows.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ from pathlib import Path
 from quadctl.cli import ArgumentParser, add_workers_argument, command, nonnegative_int
 from quadctl.envs.config import EnvConfig
 from quadctl.fileio import write_json_atomic
+from quadctl.footholds import Footholds
 from quadctl.gait import GaitRanges, save_gait
 from quadctl.gait_search import SearchConfig, search_gait
 from quadctl.parallel import make_executor
@@ -36,6 +43,8 @@ from quadctl.suite import SUITE_LEVELS, suite_terrain
 from quadctl.terrain import KINDS, LEVEL_RANGE
 
 GAIT_DIR = Path(__file__).resolve().parent.parent / "gaits" / "search"
+#: Where ``--footholds`` writes its gaits.
+FOOTHOLD_GAIT_DIR = GAIT_DIR.parent / "search_footholds"
 
 
 def gait_path(kind: str, level: int, directory: Path = GAIT_DIR) -> Path:
@@ -65,11 +74,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--ray", nargs="?", const="local", metavar="ADDRESS", help="run the rows as Ray tasks (local or at ADDRESS)"
     )
+    p.add_argument(
+        "--footholds",
+        action="store_true",
+        help="search with foothold heights from the terrain map (gaits/search_footholds, runs/gait_search_footholds)",
+    )
     add_workers_argument(p, "the rows")
     args = p.parse_args(argv)
     own = args.robot == "quadctl"
-    out = args.out if args.out is not None else GAIT_DIR if own else GAIT_DIR / args.robot
-    json_dir = args.json_dir if args.json_dir is not None else Path("runs/gait_search")
+    footholds = Footholds() if args.footholds else None
+    gait_dir = FOOTHOLD_GAIT_DIR if footholds is not None else GAIT_DIR
+    out = args.out if args.out is not None else gait_dir if own else gait_dir / args.robot
+    json_dir = args.json_dir
+    if json_dir is None:
+        json_dir = Path("runs/gait_search_footholds" if footholds is not None else "runs/gait_search")
     if args.json_dir is None and not own:
         json_dir = json_dir / args.robot
     robot = load_robot(args.robot)
@@ -78,7 +96,9 @@ def main(argv: list[str] | None = None) -> int:
     for kind in args.kinds:
         for level in args.levels:
             t0 = time.perf_counter()
-            base = EnvConfig(robot=args.robot, terrain=suite_terrain(kind, level, split_seeds("train", 1)))
+            base = EnvConfig(
+                robot=args.robot, terrain=suite_terrain(kind, level, split_seeds("train", 1)), footholds=footholds
+            )
             result = search_gait(base, executor, config, ranges=GaitRanges.for_robot(robot))
             wall = time.perf_counter() - t0
             row = result.best_row
@@ -88,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
                 "kind": kind,
                 "level": level,
                 "rule": "fewest falls, then largest mean distance (training terrains)",
+                **({} if footholds is None else {"footholds": footholds.to_dict()}),
                 "final_trials": row.trials,
                 "final_distance_mean": row.distance_mean,
                 "final_falls": row.falls,
@@ -95,6 +116,8 @@ def main(argv: list[str] | None = None) -> int:
                 "rows": len(result.rows),
             }
             name = f"search_{kind}_L{level}" if own else f"search_{args.robot}_{kind}_L{level}"
+            if footholds is not None:
+                name = name.replace("search_", "search_footholds_", 1)
             path = save_gait(gait_path(kind, level, out), name, result.best, source)
             write_json_atomic(
                 json_dir / f"{kind}_L{level}.json",

@@ -202,6 +202,19 @@ class BatchedAdaptiveController:
         self._followed = np.zeros((n, 3))
         self._followed_set = np.zeros(n, dtype=bool)
         self._ticked = np.zeros(n, dtype=bool)
+        #: (N, 12) foothold offsets, x y z per leg (set_foot_lift), or None.
+        self._foot_lift: np.ndarray | None = None
+
+    def set_foot_lift(self, z: np.ndarray | None) -> None:
+        """Vertical offsets (N, 4) [m] of every environment's foot targets from the next tick on,
+        as ``AdaptiveController.set_foot_lift``, or None for none."""
+        if z is None:
+            self._foot_lift = None
+            return
+        z = _action_array("foot lift", z, (self.n_envs, 4), (self.n_envs, 4))
+        lift = np.zeros((self.n_envs, 4, 3))
+        lift[:, :, 2] = z
+        self._foot_lift = lift.reshape(self.n_envs, NV)
 
     @property
     def params(self) -> np.ndarray:
@@ -435,6 +448,8 @@ class BatchedAdaptiveController:
             swing = np.where(has_command[:, None], commanded.swing, swing)
         self._ticked[:] = True
         p = p_feet.reshape(n, NV) + self._residuals
+        if self._foot_lift is not None:
+            p = p + self._foot_lift
         if body_rpy is not None and self.attitude_gain > 0.0:
             p = _rotate_rows_rp(p, (self.attitude_gain * rpy[:, 0]).tolist(), (self.attitude_gain * rpy[:, 1]).tolist())
         return self._solve(p.reshape(n, 4, 3), swing, targets.leg_phase, None, True)

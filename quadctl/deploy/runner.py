@@ -85,6 +85,13 @@ class DeployRunner:
                 env.height_scan.to_dict(),
                 "None: the runner has no elevation map to scan (a perceptive policy runs in the environments only)",
             )
+        if env.footholds is not None:
+            raise ConfigError(
+                "DeployRunner",
+                "env.footholds",
+                env.footholds.to_dict(),
+                "None: the runner has no elevation map to place the feet on (footholds run in the environments only)",
+            )
         self.env = env
         self.policy = policy
         self.robot = env_robot(env, robot, "DeployRunner")

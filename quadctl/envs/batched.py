@@ -30,6 +30,7 @@ this workload (``benchmarks/bench.py`` reports the thread pool's scaling).
 
 from __future__ import annotations
 
+import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -49,6 +50,7 @@ from quadctl.envs.scaling import env_robot, robot_scaling
 from quadctl.envs.terrain_schedule import TerrainSchedule
 from quadctl.envs.walk import PROPRIO_NOISE, TILT_LIMIT, build_env_world, draw_start, proprio_rows
 from quadctl.errors import ActionError, ConfigError, SimulationDivergedError
+from quadctl.footholds import FootholdPlanner, lookup
 from quadctl.gait import PARAM_NAMES
 from quadctl.robot import Robot
 from quadctl.sim import SensorReading, Simulation, rpy_from_quat
@@ -134,6 +136,12 @@ class BatchedWalkVecEnv(VecEnv):
         self._obs = np.zeros((n, config.observation_dim))
         self._packed = np.zeros((n, 65))  # SensorReading.packed of each environment's last reading
         self._qpos_quats = [sim.qpos_quat for sim in self.sims]
+        #: The foothold offsets' state (None without ``config.footholds``), and the controller's
+        #: last (swing flags, leg phases) of every member.
+        self.footholds = (
+            None if config.footholds is None else FootholdPlanner(config.footholds, n, self.robot.scale.height)
+        )
+        self._last_gait = (np.zeros((n, 4), dtype=bool), np.zeros((n, 4)))
         self._steps = np.zeros(n, dtype=np.int64)
         self._ik_failures = np.zeros(n, dtype=np.int64)
         self._divergences = np.zeros(n, dtype=np.int64)
@@ -201,7 +209,12 @@ class BatchedWalkVecEnv(VecEnv):
                 self.perturbed[i].reset(rng, (np.zeros(4) if self._n_deltas else None, np.zeros(12)), 0.0)
         c = self.controller
         c.reset(ids)
-        stand = c.standing_targets(ids).q_target
+        standing = c.standing_targets(ids)
+        stand = standing.q_target
+        if self.footholds is not None:
+            self.footholds.reset(ids)
+            for last, value in zip(self._last_gait, (standing.swing, standing.leg_phase), strict=True):
+                last[ids] = value
         body_height = c.params[ids, 3]
         for k, i in enumerate(ids):
             x, y, yaw = starts[i]
@@ -319,7 +332,11 @@ class BatchedWalkVecEnv(VecEnv):
         # As Simulation.body_rpy, per environment with math (a diverged one's is not used).
         quats = self._qpos_quats
         rpy = np.array([(0.0, 0.0, 0.0) if d else rpy_from_quat(*quats[i].tolist()) for i, d in enumerate(diverged)])
+        if self.footholds is not None:
+            self.controller.set_foot_lift(self._foot_lift(rpy[:, 2].tolist(), diverged))
         out = self.controller.step(self.dt_control, rpy)
+        if self.footholds is not None:
+            self._last_gait = (out.swing, out.leg_phase)
         self._ik_failures += out.ik_failed & ~diverged
         q_target = out.q_target
 
@@ -339,6 +356,20 @@ class BatchedWalkVecEnv(VecEnv):
 
         self._run_each(physics)
         return out.swing
+
+    def _foot_lift(self, yaws: list[float], diverged: np.ndarray) -> np.ndarray:
+        """This tick's (N, 4) foothold offsets [m], as each single environment computes its own
+        (a diverged member's at the origin: it resets before its next step)."""
+        swing, leg_phase = self._last_gait
+        c = self.controller
+        duty = c.duty_factor
+        feet = np.array([np.zeros((4, 2)) if d else sim.feet_xy() for sim, d in zip(self.sims, diverged, strict=True)])
+        xs, ys = self.footholds.points(
+            feet, swing, leg_phase, c.params[:, 1], duty,
+            np.array([math.cos(y) for y in yaws]), np.array([math.sin(y) for y in yaws]),
+        )  # fmt: skip
+        heights = np.array([lookup(sim.heightfield, x, y) for sim, x, y in zip(self.sims, xs, ys, strict=True)])
+        return self.footholds.offsets(heights, swing, leg_phase, duty)
 
     def step_wait(self) -> VecEnvStepReturn:
         n = self.num_envs

@@ -32,6 +32,7 @@ from quadctl.envs.height_scan import HeightScan
 from quadctl.envs.randomization import Randomization
 from quadctl.envs.rewards import RewardWeights, reward_weights
 from quadctl.errors import ConfigError, reject_unknown_fields
+from quadctl.footholds import Footholds
 from quadctl.gait import PARAM_NAMES, GaitParams, resolve_gait
 from quadctl.robots.builtin import BUILTIN_SPECS
 from quadctl.terrain import DEFAULT_LEVEL, KINDS, LEVEL_RANGE, MIDDLE_LEVEL, TerrainSpec
@@ -260,6 +261,10 @@ class EnvConfig:
     ``height_scan``       None                         terrain heights around the trunk at the end
                                                        of the observation (:class:`HeightScan`;
                                                        generated terrain or the flat world)
+    ``footholds``         None                         foot targets raised and lowered to the terrain
+                                                       map under and ahead of each foot
+                                                       (:class:`quadctl.footholds.Footholds`;
+                                                       generated terrain or the flat world)
     ===================== ============================ ================================================
 
     ``control_dt`` left as None is resolved on construction, so a stored configuration always
@@ -286,6 +291,7 @@ class EnvConfig:
     commands: CommandSampling | None = None
     randomization: Randomization | None = None
     height_scan: HeightScan | None = None
+    footholds: Footholds | None = None
 
     def __post_init__(self) -> None:
         owner = "EnvConfig"
@@ -349,6 +355,16 @@ class EnvConfig:
                     "height_scan",
                     self.height_scan.to_dict(),
                     "None on a world file other than 'flat' (the scan reads generated terrain or flat ground)",
+                )
+        if self.footholds is not None:
+            if not isinstance(self.footholds, Footholds):
+                raise ConfigError(owner, "footholds", self.footholds, "None or a Footholds")
+            if not self.terrain.generated and self.terrain.world != "flat":
+                raise ConfigError(
+                    owner,
+                    "footholds",
+                    self.footholds.to_dict(),
+                    "None on a world file other than 'flat' (the map is the generated terrain or flat ground)",
                 )
 
     # ------------------------------------------------------------------ derived values
@@ -428,8 +444,8 @@ class EnvConfig:
     # ------------------------------------------------------------------ (de)serialisation
     def to_dict(self) -> dict[str, Any]:
         """Plain types only (YAML and JSON), read back by :meth:`from_dict` (``param_action`` only
-        when it is not the default ``"delta"``, ``residual_scale_z`` and ``height_scan`` only when
-        set)."""
+        when it is not the default ``"delta"``, ``residual_scale_z``, ``height_scan`` and ``footholds``
+        only when set)."""
         d: dict[str, Any] = {}
         for f in fields(self):
             value = getattr(self, f.name)
@@ -437,8 +453,8 @@ class EnvConfig:
                 continue  # the default, written only when it is not: records made before it stay bitwise
             if f.name == "residual_scale_z" and value is None:
                 continue  # as above
-            if f.name == "height_scan":
-                if value is not None:
+            if f.name in ("height_scan", "footholds"):
+                if value is not None:  # written only when set, as above
                     d[f.name] = value.to_dict()
                 continue
             if f.name == "terrain":
@@ -470,6 +486,8 @@ class EnvConfig:
             values["randomization"] = Randomization.from_dict(values["randomization"])
         if values.get("height_scan") is not None:
             values["height_scan"] = HeightScan.from_dict(values["height_scan"])
+        if values.get("footholds") is not None:
+            values["footholds"] = Footholds.from_dict(values["footholds"])
         if "reward_weights" in values:
             rw = values["reward_weights"] or {}
             if not isinstance(rw, dict):
@@ -487,7 +505,7 @@ class EnvConfig:
     def from_kwargs(cls, base: EnvConfig | None = None, **kwargs: Any) -> EnvConfig:
         """``base`` (default: ``EnvConfig()``) with fields given as keyword arguments: every field
         by its name, the terrain's as ``terrain_<name>``; ``gait`` may be a mapping or a gait file,
-        ``height_scan`` a mapping or ``True``.
+        ``height_scan`` and ``footholds`` a mapping or ``True``.
 
         A generated-terrain keyword (``terrain_seeds``) without ``terrain_world`` means generated
         terrain (``terrain_world=None``); ``terrain_world`` alone clears the seeds.
@@ -501,6 +519,8 @@ class EnvConfig:
             kw["reward_weights"] = tuple(kw["reward_weights"].items())
         if kw.get("height_scan") is not None and not isinstance(kw["height_scan"], HeightScan):
             kw["height_scan"] = HeightScan.from_dict(kw["height_scan"])
+        if kw.get("footholds") is not None and not isinstance(kw["footholds"], Footholds):
+            kw["footholds"] = Footholds.from_dict(kw["footholds"])
         if "terrain_seeds" in kw and kw["terrain_seeds"] is not None and "terrain_world" not in kw:
             kw["terrain_world"] = None
         if "terrain_world" in kw and kw["terrain_world"] is not None and "terrain_seeds" not in kw:

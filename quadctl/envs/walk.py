@@ -68,6 +68,7 @@ from quadctl.envs.rewards import tracking_terms
 from quadctl.envs.scaling import START_OFFSET, env_robot, robot_scaling
 from quadctl.envs.terrain_schedule import TerrainSchedule
 from quadctl.errors import ActionError, ConfigError, SimulationDivergedError, UnknownNameError
+from quadctl.footholds import FootholdPlanner, lookup
 from quadctl.gait import GaitParams, GaitRanges
 from quadctl.robot import Robot
 from quadctl.sim import SensorReading, Simulation, rpy_from_quat
@@ -369,6 +370,12 @@ class QuadrupedWalkEnv(gym.Env):
         #: The randomisation's state (None without randomisation).
         self.perturbed = None if config.randomization is None else Perturbed(self.sim, config.randomization)
         self._zero_split = self._split_action(np.zeros(config.action_dim))
+        #: The foothold offsets' state (None without ``config.footholds``), and the controller's
+        #: last (swing flags, leg phases) it plans from.
+        self.footholds = (
+            None if config.footholds is None else FootholdPlanner(config.footholds, 1, self.robot.scale.height)
+        )
+        self._last_gait: tuple[np.ndarray, np.ndarray] | None = None
         if seed is not None:
             self.reset(seed=seed)
 
@@ -493,7 +500,11 @@ class QuadrupedWalkEnv(gym.Env):
             self.perturbed.reset(self.np_random, self._zero_split, 0.0)
         c = self.controller
         c.reset()
-        stand = c.standing_targets().q_target
+        standing = c.standing_targets()
+        stand = standing.q_target
+        if self.footholds is not None:
+            self.footholds.reset([0])
+            self._last_gait = (standing.swing[None], standing.leg_phase[None])
         self.sim.reset(stand, x=x, y=y, yaw=yaw, body_height=c.params.body_height)
         c.reset(stand)
         self._steps = 0
@@ -564,7 +575,12 @@ class QuadrupedWalkEnv(gym.Env):
         x_before = float(self._reading.body_pos[0])
         try:
             for _ in range(self.control_ticks):
-                out = c.step(sim.dt_control, sim.body_rpy())
+                rpy = sim.body_rpy()
+                if self.footholds is not None:
+                    c.set_foot_lift(self._foot_lift(float(rpy[2])))
+                out = c.step(sim.dt_control, rpy)
+                if self.footholds is not None:
+                    self._last_gait = (out.swing[None], out.leg_phase[None])
                 self._ik_failures += out.ik_failed
                 sim.set_joint_targets(out.q_target)
                 sim.step()
@@ -587,6 +603,19 @@ class QuadrupedWalkEnv(gym.Env):
         reward, terms = self._get_rew(r, rpy, x_before, out.swing, fell=terminated)
         truncated = (not terminated) and self._steps >= self.max_episode_steps
         return obs.copy(), reward, terminated, truncated, self._info(diverged=False, terms=terms)
+
+    def _foot_lift(self, yaw: float) -> np.ndarray:
+        """This tick's (4,) foothold offsets [m] (:mod:`quadctl.footholds`), from the feet's
+        measured positions, the trunk's heading ``yaw`` [rad] and the controller's last tick."""
+        swing, leg_phase = self._last_gait
+        params = self.controller.params
+        duty = np.array([params.duty_factor])
+        xs, ys = self.footholds.points(
+            self.sim.feet_xy()[None], swing, leg_phase, np.array([params.step_length]), duty,
+            np.array([math.cos(yaw)]), np.array([math.sin(yaw)]),
+        )  # fmt: skip
+        heights = lookup(self.sim.heightfield, xs[0], ys[0])[None]
+        return self.footholds.offsets(heights, swing, leg_phase, duty)[0]
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":
