@@ -108,20 +108,32 @@ def _fmt(r: RowSummary) -> str:
     )
 
 
+#: The fixed-gait rows each learned row's distance is divided by, with their column headers.
+REFERENCE_ROWS: tuple[tuple[str, str], ...] = (
+    ("Tuned fixed gait", "vs tuned fixed gait"),
+    ("Tuned fixed gait + footholds", "vs tuned + footholds"),
+)
+
+
 def markdown_table(rows: list[SuiteRow]) -> str:
-    """The suite as a Markdown table, with each learned row's ratio to the tuned fixed gait."""
-    tuned = {(r.kind, r.level): r.summary for r in rows if r.controller == "Tuned fixed gait"}
+    """The suite as a Markdown table, with each row's ratio to the tuned fixed gait (and, when the
+    suite has its rows, to the tuned fixed gait with footholds)."""
+    present = {r.controller for r in rows}
+    refs = [(name, header) for k, (name, header) in enumerate(REFERENCE_ROWS) if k == 0 or name in present]
+    base = {name: {(r.kind, r.level): r.summary for r in rows if r.controller == name} for name, _ in refs}
     lines = [
-        "| Terrain | Level | Controller | Distance [95% CI] | Completed | Falls | Left terrain | CoT | Froude "
-        "| vs tuned fixed gait |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| Terrain | Level | Controller | Distance [95% CI] | Completed | Falls | Left terrain | CoT | Froude | "
+        + " | ".join(header for _, header in refs)
+        + " |",
+        "|---|---|---|---|---|---|---|---|---|" + "---|" * len(refs),
     ]
     for r in rows:
-        ref = tuned.get((r.kind, r.level))
-        ratio = ""
-        if ref is not None and r.controller != "Tuned fixed gait" and ref.distance_mean > 0:
-            ratio = f"{r.summary.distance_mean / ref.distance_mean:.2f}x"
-        lines.append(f"| {r.kind} | {r.level} | {r.controller} | {_fmt(r.summary)} | {ratio} |")
+        ratios = []
+        for name, _ in refs:
+            ref = base[name].get((r.kind, r.level))
+            ok = ref is not None and r.controller != name and ref.distance_mean > 0
+            ratios.append(f"{r.summary.distance_mean / ref.distance_mean:.2f}x" if ok else "")
+        lines.append(f"| {r.kind} | {r.level} | {r.controller} | {_fmt(r.summary)} | " + " | ".join(ratios) + " |")
     return "\n".join(lines) + "\n"
 
 

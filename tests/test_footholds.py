@@ -131,3 +131,23 @@ def test_footholds_take_the_searched_gait_up_the_stairs():
     seeing, fell = _walk(base.replace(footholds=Footholds()), seed)
     assert blind < 1.3  # the first riser is about 1 m ahead of the start
     assert seeing > 2.0 and not fell, (blind, seeing)
+
+
+def test_the_suite_table_divides_by_both_tuned_gaits():
+    import dataclasses
+
+    from quadctl.evaluation import RowSummary
+    from quadctl.suite_report import SuiteRow, markdown_table
+
+    def row(controller: str, distance: float) -> SuiteRow:
+        values = {f.name: 0.0 for f in dataclasses.fields(RowSummary)}
+        values.update(controller=controller, terrain="test", trials=20, falls=0, left_terrain=0)
+        values.update(distance_mean=distance, distance_ci_low=distance, distance_ci_high=distance)
+        return SuiteRow(controller, "stairs_up", 3, RowSummary(**values))
+
+    plain = [row("Tuned fixed gait", 1.0), row("Adaptive RL", 3.0)]
+    assert "vs tuned + footholds" not in markdown_table(plain)
+    table = markdown_table([*plain, row("Tuned fixed gait + footholds", 4.0)])
+    assert "| vs tuned fixed gait | vs tuned + footholds |" in table.splitlines()[0]
+    assert "| Adaptive RL | 3.00 [3.00, 3.00] m | 0% | 0/20 | 0 | 0.00 | 0.00 | 3.00x | 0.75x |" in table
+    assert "| Tuned fixed gait + footholds | 4.00 [4.00, 4.00] m | 0% | 0/20 | 0 | 0.00 | 0.00 | 4.00x |  |" in table
