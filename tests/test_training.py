@@ -221,6 +221,13 @@ def test_config_validation_and_presets():
     assert dear.env.terrain.curriculum.weights is None
     assert stairs.env.replace(terrain_curriculum=replace(cur, weights=None)) == dear.env
     assert stairs.to_dict() | {"env": None} == dear.to_dict() | {"env": None}
+    # The footholds experiment is the fall experiment with foothold heights (the defaults), nothing else.
+    from quadctl.footholds import Footholds
+
+    feet = load_config(str(REPO_ROOT / "training/experiments/curriculum_perceptive_z_fall_footholds.yaml"))
+    assert feet.env.footholds == Footholds() and dear.env.footholds is None
+    assert feet.env.replace(footholds=None) == dear.env
+    assert feet.to_dict() | {"env": None} == dear.to_dict() | {"env": None}
     # The deployable preset is the shipped deployable policy's recipe: offsets over the searched gait.
     deployable = load_config("deployable")
     from quadctl.gait import PARAM_NAMES, load_gait
