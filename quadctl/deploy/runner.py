@@ -78,20 +78,15 @@ class DeployRunner:
     ) -> None:
         if not isinstance(env, EnvConfig):
             raise ConfigError("DeployRunner", "env", env, "an EnvConfig")
-        if env.height_scan is not None:
-            raise ConfigError(
-                "DeployRunner",
-                "env.height_scan",
-                env.height_scan.to_dict(),
-                "None: the runner has no elevation map to scan (a perceptive policy runs in the environments only)",
-            )
-        if env.footholds is not None:
-            raise ConfigError(
-                "DeployRunner",
-                "env.footholds",
-                env.footholds.to_dict(),
-                "None: the runner has no elevation map to place the feet on (footholds run in the environments only)",
-            )
+        for name, what in (("height_scan", "scan"), ("footholds", "place the feet on")):
+            value = getattr(env, name)
+            if value is not None:  # both read a terrain map, which a robot's runner does not have here
+                raise ConfigError(
+                    "DeployRunner",
+                    f"env.{name}",
+                    value.to_dict(),
+                    f"None: the runner has no elevation map to {what} (it runs in the environments only)",
+                )
         self.env = env
         self.policy = policy
         self.robot = env_robot(env, robot, "DeployRunner")

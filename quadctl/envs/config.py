@@ -346,24 +346,18 @@ class EnvConfig:
                 raise ConfigError(
                     owner, "randomization.obs_noise", self.randomization.obs_noise, "0 unless observation is 'proprio'"
                 )
-        if self.height_scan is not None:
-            if not isinstance(self.height_scan, HeightScan):
-                raise ConfigError(owner, "height_scan", self.height_scan, "None or a HeightScan")
+        # The height scan and the footholds read a terrain map: generated terrain or flat ground.
+        for name, kind in (("height_scan", HeightScan), ("footholds", Footholds)):
+            value = getattr(self, name)
+            if value is None:
+                continue
+            if not isinstance(value, kind):
+                raise ConfigError(owner, name, value, f"None or a {kind.__name__}")
             if not self.terrain.generated and self.terrain.world != "flat":
                 raise ConfigError(
                     owner,
-                    "height_scan",
-                    self.height_scan.to_dict(),
-                    "None on a world file other than 'flat' (the scan reads generated terrain or flat ground)",
-                )
-        if self.footholds is not None:
-            if not isinstance(self.footholds, Footholds):
-                raise ConfigError(owner, "footholds", self.footholds, "None or a Footholds")
-            if not self.terrain.generated and self.terrain.world != "flat":
-                raise ConfigError(
-                    owner,
-                    "footholds",
-                    self.footholds.to_dict(),
+                    name,
+                    value.to_dict(),
                     "None on a world file other than 'flat' (the map is the generated terrain or flat ground)",
                 )
 
