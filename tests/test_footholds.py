@@ -151,3 +151,17 @@ def test_the_suite_table_divides_by_both_tuned_gaits():
     assert "| vs tuned fixed gait | vs tuned + footholds |" in table.splitlines()[0]
     assert "| Adaptive RL | 3.00 [3.00, 3.00] m | 0% | 0/20 | 0 | 0.00 | 0.00 | 3.00x | 0.75x |" in table
     assert "| Tuned fixed gait + footholds | 4.00 [4.00, 4.00] m | 0% | 0/20 | 0 | 0.00 | 0.00 | 4.00x |  |" in table
+
+
+def test_on_flat_ground_footholds_change_nothing():
+    base = EnvConfig(terrain=TerrainConfig(world="flat"), episode_seconds=2.0)
+    plain, seeing = make_env(base), make_env(base.replace(footholds=Footholds()))
+    obs_a, _ = plain.reset(seed=3)
+    obs_b, _ = seeing.reset(seed=3)
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        action = rng.uniform(-1, 1, size=base.action_dim).astype(np.float32)
+        obs_a, *_ = plain.step(action)
+        obs_b, *_ = seeing.step(action)
+        np.testing.assert_array_equal(obs_a, obs_b)
+    assert seeing.controller._foot_lift == [0.0] * 12  # it ran, with nothing to lift
