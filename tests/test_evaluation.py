@@ -150,7 +150,10 @@ def test_evaluate_suite_through_evaluate_py_writes_every_row(tmp_path):
     ]  # fmt: skip
     assert script.main(argv) == 0
     record = json.loads(out.read_text())
-    controllers = ("Default gait", "Tuned fixed gait", "CasADi gait", "Adaptive RL", "Perceptive adaptive RL")
+    controllers = (
+        "Default gait", "Tuned fixed gait", "CasADi gait", "Tuned fixed gait + footholds", "Adaptive RL",
+        "Perceptive adaptive RL",
+    )  # fmt: skip
     assert [(r["controller"], r["level"]) for r in record["rows"]] == [(c, lv) for lv in (1, 2) for c in controllers]
     assert all(r["kind"] == "stairs_up" and r["trials"] == 2 for r in record["rows"])
     assert record["policies"] == {

@@ -228,6 +228,10 @@ def test_config_validation_and_presets():
     assert feet.env.footholds == Footholds() and dear.env.footholds is None
     assert feet.env.replace(footholds=None) == dear.env
     assert feet.to_dict() | {"env": None} == dear.to_dict() | {"env": None}
+    shipped_feet = REPO_ROOT / "policies" / "adaptive_suite_footholds"
+    if (shipped_feet / "policy" / "env.json").is_file():  # the shipped footholds policy is that run
+        assert read_run_config(shipped_feet) == feet
+        assert load_policy(shipped_feet).env == feet.env
     # The deployable preset is the shipped deployable policy's recipe: offsets over the searched gait.
     deployable = load_config("deployable")
     from quadctl.gait import PARAM_NAMES, load_gait
