@@ -103,7 +103,6 @@ class FootholdPlanner:
 
     def __init__(self, config: Footholds, n: int, scale: float = 1.0) -> None:
         self.config = config
-        self.n = n
         self.radius = config.radius * scale
         self.max_offset = config.max_offset * scale
         self._samples = _LANDING_SAMPLES * self.radius
@@ -139,9 +138,7 @@ class FootholdPlanner:
         """
         c, s = cos_yaw[:, None], sin_yaw[:, None]
         fx, fy = feet_xy[:, :, 0], feet_xy[:, :, 1]
-        d = duty[:, None]
-        progress = np.where(swing, (leg_phase - d) / (1.0 - d), 0.0)
-        ahead = (1.0 - progress) * (step_length[:, None] / d)
+        ahead = (1.0 - _progress(swing, leg_phase, duty)) * (step_length[:, None] / duty[:, None])
         lx, ly = fx + ahead * c, fy + ahead * s
         n = len(feet_xy)
         xs = np.empty((n, 4, POINTS_PER_LEG))
@@ -152,41 +149,35 @@ class FootholdPlanner:
         ys[:, :, 1:] = ly[:, :, None] + sy
         return xs.reshape(n, -1), ys.reshape(n, -1)
 
-    def offsets(
-        self,
-        heights: np.ndarray,
-        swing: np.ndarray,
-        leg_phase: np.ndarray,
-        duty: np.ndarray,
-        ids: np.ndarray | None = None,
-    ) -> np.ndarray:
+    def offsets(self, heights: np.ndarray, swing: np.ndarray, leg_phase: np.ndarray, duty: np.ndarray) -> np.ndarray:
         """The (n, 4) vertical offsets of the foot targets this tick [m], from the terrain heights
         at :meth:`points` (n, 4 * POINTS_PER_LEG) and the controller's last swing flags and leg
-        phases; updates the stance and lift-off heights. ``ids``: the environments these rows are
-        (all by default)."""
-        rows = slice(None) if ids is None else ids
+        phases; updates the stance and lift-off heights."""
         cfg = self.config
         h = heights.reshape(len(heights), 4, POINTS_PER_LEG)
         ground = h[:, :, 0]
         landing = h[:, :, 1:].max(axis=2)
-        stance, lift_off, was = self.stance[rows], self.lift_off[rows], self._was_swing[rows]
-        fresh = ~self._started[rows]
-        stance = np.where(fresh[:, None], ground, stance)
-        was = was & ~fresh[:, None]
-        lift_off = np.where(swing & ~was, stance, np.where(fresh[:, None], ground, lift_off))
+        fresh = ~self._started[:, None]
+        stance = np.where(fresh, ground, self.stance)
+        took_off = swing & ~(self._was_swing & ~fresh)
+        lift_off = np.where(took_off, stance, np.where(fresh, ground, self.lift_off))
+        # A swing foot keeps the stance height it lifted off from: the reference stays put.
         stance = np.where(swing, stance, ground)
-        d = duty[:, None]
-        progress = np.where(swing, (leg_phase - d) / (1.0 - d), 0.0)
+        progress = _progress(swing, leg_phase, duty)
         high = np.maximum(lift_off, landing)
         rising = lift_off + (high - lift_off) * np.minimum(progress / cfg.lift, 1.0)
         falling = high + (landing - high) * ((progress - cfg.drop) / (1.0 - cfg.drop))
         z = np.where(swing, np.where(progress < cfg.drop, rising, falling), stance)
-        swing_ref = np.where(swing, lift_off, stance)
-        ref = (((swing_ref[:, 0] + swing_ref[:, 1]) + swing_ref[:, 2]) + swing_ref[:, 3]) * 0.25
-        out = np.clip(z - ref[:, None], -self.max_offset, self.max_offset)
-        self.stance[rows], self.lift_off[rows], self._was_swing[rows] = stance, lift_off, swing
-        self._started[rows] = True
-        return out
+        ref = (((stance[:, 0] + stance[:, 1]) + stance[:, 2]) + stance[:, 3]) * 0.25
+        self.stance, self.lift_off, self._was_swing = stance, lift_off, swing.copy()
+        self._started[:] = True
+        return np.clip(z - ref[:, None], -self.max_offset, self.max_offset)
+
+
+def _progress(swing: np.ndarray, leg_phase: np.ndarray, duty: np.ndarray) -> np.ndarray:
+    """(n, 4) each leg's progress through its swing in [0, 1) (0 in stance)."""
+    d = duty[:, None]
+    return np.where(swing, (leg_phase - d) / (1.0 - d), 0.0)
 
 
 def lookup(heightfield: Heightfield | None, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
