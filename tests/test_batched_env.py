@@ -32,6 +32,16 @@ def _pair(config: EnvConfig, n: int, n_threads: int):
     return batched, single
 
 
+def _step_alike(batched, single, actions: np.ndarray) -> np.ndarray:
+    """Step both with ``actions``; their observations, float64 rewards and dones must agree bitwise."""
+    ob, _, db, _ = batched.step(actions)
+    os_, _, ds, _ = single.step(actions)
+    np.testing.assert_array_equal(ob, os_)
+    np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
+    np.testing.assert_array_equal(db, ds)
+    return ob
+
+
 @pytest.mark.parametrize(
     ("action", "param_action", "n_threads", "scale_z"),
     [
@@ -125,11 +135,7 @@ def test_members_follow_the_curriculum_as_single_environments(observation, scan)
     scan_spread = 0.0
     for _ in range(120):  # 30 steps an episode: four episodes each, on changing kinds and levels
         actions = rng.uniform(-1, 1, size=(4, 16)).astype(np.float32)
-        ob, _, db, _ = batched.step(actions)
-        os_, _, ds, _ = single.step(actions)
-        np.testing.assert_array_equal(ob, os_)
-        np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
-        np.testing.assert_array_equal(db, ds)
+        ob = _step_alike(batched, single, actions)
         if scan:  # the scan ends the observation and sees the terrain's relief
             tail = ob[:, -config.height_scan.size :]
             scan_spread = max(scan_spread, float((tail.max(axis=1) - tail.min(axis=1)).max()))
@@ -158,11 +164,7 @@ def test_members_place_their_feet_as_single_environments():
     lifted = 0.0
     for _ in range(160):  # 60 steps an episode: two and a half episodes each
         actions = rng.uniform(-1, 1, size=(4, 16)).astype(np.float32)
-        ob, _, db, _ = batched.step(actions)
-        os_, _, ds, _ = single.step(actions)
-        np.testing.assert_array_equal(ob, os_)
-        np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
-        np.testing.assert_array_equal(db, ds)
+        _step_alike(batched, single, actions)
         lifted = max(lifted, float(np.abs(batched.controller._foot_lift).max()))
     assert lifted > 0.02, lifted  # the feet met the steps
     for i, env in enumerate(single.envs):
