@@ -228,6 +228,10 @@ def test_config_validation_and_presets():
     assert feet.env.footholds == Footholds() and dear.env.footholds is None
     assert feet.env.replace(footholds=None) == dear.env
     assert feet.to_dict() | {"env": None} == dear.to_dict() | {"env": None}
+    both = load_config(str(REPO_ROOT / "training/experiments/curriculum_perceptive_z_fall_footholds_stairs.yaml"))
+    assert both.env.terrain.curriculum == stairs.env.terrain.curriculum  # the stairs experiment's weights
+    assert both.env.replace(terrain_curriculum=dear.env.terrain.curriculum) == feet.env
+    assert both.to_dict() | {"env": None} == feet.to_dict() | {"env": None}
     shipped_feet = REPO_ROOT / "policies" / "adaptive_suite_footholds"
     if (shipped_feet / "policy" / "env.json").is_file():  # the shipped footholds policy is that run
         assert read_run_config(shipped_feet) == feet
