@@ -108,10 +108,12 @@ def _fmt(r: RowSummary) -> str:
     )
 
 
+#: The row of the tuned fixed gait with foothold heights from the terrain map (EnvConfig.footholds).
+FOOTHOLD_ROW = "Tuned fixed gait + footholds"
 #: The fixed-gait rows each learned row's distance is divided by, with their column headers.
 REFERENCE_ROWS: tuple[tuple[str, str], ...] = (
     ("Tuned fixed gait", "vs tuned fixed gait"),
-    ("Tuned fixed gait + footholds", "vs tuned + footholds"),
+    (FOOTHOLD_ROW, "vs tuned + footholds"),
 )
 
 

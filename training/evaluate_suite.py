@@ -26,15 +26,13 @@ from quadctl.footholds import Footholds
 from quadctl.gait import GaitParams, load_gait
 from quadctl.parallel import make_executor
 from quadctl.suite import SUITE_LEVELS
-from quadctl.suite_report import run_suite, write_report
+from quadctl.suite_report import FOOTHOLD_ROW, run_suite, write_report
 from quadctl.terrain import KINDS, LEVEL_RANGE
 from quadctl.training import load_policy
 
 REPO = Path(__file__).resolve().parent.parent
 POLICY_DIR = REPO / "policies"
 GAITS = REPO / "gaits"
-#: The row of the tuned fixed gait with foothold heights from the terrain map (EnvConfig.footholds).
-FOOTHOLD_ROW = "Tuned fixed gait + footholds"
 
 
 def _gait_files(directory: Path):
