@@ -4,7 +4,8 @@ Every figure is the median of ``--repeats`` runs, and the speeds are also given 
 a reference measured in the same process (the closed-form IK, raw ``mj_step`` replaying the same
 controls on the same world), because the machines are shared and noisy.
 
-    python benchmarks/bench.py [--repeats 7] [--sections ik,env,training,deploy] [--json benchmarks/results/bench.json]
+    python benchmarks/bench.py [--repeats 7] [--sections ik,env,training,suite,deploy]
+                               [--json benchmarks/results/bench.json]
 
 Figures:
     ik_us_per_tick            QP IK (default IKConfig: closed-form QP solutions where no bound is
@@ -42,6 +43,14 @@ Training throughput (section ``training``), side by side in one run:
     batched_vs_raw_ratio      batched_sim_s_per_wall_s / batched_raw_sim_s_per_wall_s
     batched_vs_raw_ratio_uniform, batched_vs_raw_ratio_zero  the same under uniform random actions
                               (the IK's worst case: many bounded QPs) and zero actions (the trot)
+
+The suite's training environment (section ``suite``; ``--suite-config``, default the footholds
+policy's recipe ``training/experiments/curriculum_perceptive_z_fall_footholds.yaml``: height scan,
+footholds, the five-kind curriculum, 20 s episodes):
+    suite_batched_sim_s_per_wall_s  BatchedWalkVecEnv of that environment (128 environments, 2
+                              threads) under PPO's initial actions, curriculum resets included
+    suite_batched_raw_sim_s_per_wall_s  raw mj_step on one core replaying its controls
+    suite_batched_vs_raw_ratio  their ratio
 
 The robot runner (section ``deploy``; ``benchmarks/deploy_bench.py`` measures the same for any
 policy, with its import of torch checked):
@@ -185,19 +194,24 @@ def env_speed(steps: int, seed: int) -> tuple[float, float, float, float, float]
     return sim_time / wall, wall / steps * 1e6, ik_time[0] / steps * 1e6, qps, share
 
 
-def batched_vs_raw(n_envs: int, actions: str, steps: int = 100, seed: int = 0) -> tuple[float, float]:
+def batched_vs_raw(
+    n_envs: int, actions: str, steps: int = 100, seed: int = 0, config: EnvConfig | None = None
+) -> tuple[float, float]:
     """(batched env, raw mj_step replay on one core) in simulated seconds per wall second.
 
-    ``n_envs`` environments of the rough training world step ``steps`` policy steps (after 20 not
-    timed) under ``actions``: ``"ppo"`` (N(0, 0.61) clipped: PPO's initial policy), ``"uniform"``
-    (U(-1, 1)) or ``"zero"``. The controls they applied are then replayed with plain ``mj_step``
-    in one thread, from the same states on the same models: the same physics, no controller, no
-    sensors. (An environment that falls in the window resets, and its settling steps count against
-    the batched figure only; its replay goes on stepping the controls from the fallen state.)
+    ``n_envs`` environments of ``config`` (default: the rough training world, 60 s episodes) step
+    ``steps`` policy steps (after 20 not timed) under ``actions``: ``"ppo"`` (N(0, 0.61) clipped:
+    PPO's initial policy), ``"uniform"`` (U(-1, 1)) or ``"zero"``. The controls they applied are
+    then replayed with plain ``mj_step`` in one thread, from the same states on the same models:
+    the same physics, no controller, no sensors. (An environment that falls in the window resets,
+    and its settling steps count against the batched figure only; its replay goes on stepping the
+    controls from the fallen state.)
     """
     from quadctl.envs.batched import BatchedWalkVecEnv
 
-    venv = BatchedWalkVecEnv(EnvConfig(terrain=TerrainConfig(world="train"), episode_seconds=60.0), n_envs)
+    if config is None:
+        config = EnvConfig(terrain=TerrainConfig(world="train"), episode_seconds=60.0)
+    venv = BatchedWalkVecEnv(config, n_envs)
     venv.seed(seed)
     venv.reset()
     rng = np.random.default_rng(seed)
@@ -260,7 +274,9 @@ def ppo_speed(preset: str, steps: int, **overrides) -> float:
     return (model.num_timesteps - per_rollout) / wall
 
 
-SECTIONS = ("ik", "env", "training", "deploy")
+SECTIONS = ("ik", "env", "training", "suite", "deploy")
+#: The environment of the suite section: the footholds policy's training recipe.
+SUITE_CONFIG = Path("training/experiments/curriculum_perceptive_z_fall_footholds.yaml")
 REPO = Path(__file__).resolve().parent.parent
 
 
@@ -277,6 +293,12 @@ def main(argv: list[str] | None = None) -> int:
         type=Path,
         default=REPO / "policies" / "deployable" / "policy",
         help="policy directory (with policy.onnx) of the deploy section",
+    )
+    p.add_argument(
+        "--suite-config",
+        type=Path,
+        default=REPO / SUITE_CONFIG,
+        help="training config whose environment the suite section steps",
     )
     p.add_argument(
         "--json", type=Path, default=Path("benchmarks/results/bench.json"), help="where to write the figures"
@@ -346,6 +368,16 @@ def main(argv: list[str] | None = None) -> int:
                 batched_vs_raw_ratio=ratios["ppo"][0] / ratios["ppo"][1],
                 batched_vs_raw_ratio_uniform=ratios["uniform"][0] / ratios["uniform"][1],
                 batched_vs_raw_ratio_zero=ratios["zero"][0] / ratios["zero"][1],
+            )
+        if "suite" in sections:
+            from quadctl.training.config import load_config
+
+            suite_env = load_config(args.suite_config).env
+            b, raw_b = batched_vs_raw(128, "ppo", seed=r, config=suite_env)
+            record(
+                suite_batched_sim_s_per_wall_s=b,
+                suite_batched_raw_sim_s_per_wall_s=raw_b,
+                suite_batched_vs_raw_ratio=b / raw_b,
             )
         print(
             f"repeat {r + 1}/{args.repeats}: " + ", ".join(f"{k}={v[-1]:.4g}" for k, v in runs.items()),

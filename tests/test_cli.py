@@ -116,7 +116,11 @@ def _probes(tmp_path, finished_run):
         ("examples/gait_patterns.py", ["--variants", "walk=x"], "--variants: cycle time 'x' in 'walk=x' is not a"),
         ("examples/gait_patterns.py", ["--variants", "walk=0.01"], "GaitParams.cycle_time = 0.01 is invalid; allowed"),
         ("benchmarks/soak.py", ["--steps", "0"], "argument --steps: '0' is invalid; allowed: an integer >= 1"),
-        ("benchmarks/bench.py", ["--sections", "gpu"], "unknown sections ['gpu']; valid: ik, env, training, deploy"),
+        (
+            "benchmarks/bench.py",
+            ["--sections", "gpu"],
+            "unknown sections ['gpu']; valid: ik, env, training, suite, deploy",
+        ),
     ]
 
 

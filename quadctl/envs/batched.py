@@ -43,17 +43,18 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices,
 from quadctl.batched import BatchedAdaptiveController
 from quadctl.envs.command_sampling import CommandSchedule
 from quadctl.envs.config import EnvConfig
-from quadctl.envs.height_scan import scan_geometry, scan_heights
+from quadctl.envs.height_scan import scan_geometry, scan_heights_of
 from quadctl.envs.randomization import Perturbed
 from quadctl.envs.rewards import tracking_terms
 from quadctl.envs.scaling import env_robot, robot_scaling
 from quadctl.envs.terrain_schedule import TerrainSchedule
 from quadctl.envs.walk import PROPRIO_NOISE, TILT_LIMIT, build_env_world, draw_start, proprio_rows
 from quadctl.errors import ActionError, ConfigError, SimulationDivergedError
-from quadctl.footholds import FootholdPlanner, lookup
+from quadctl.footholds import FootholdPlanner
 from quadctl.gait import PARAM_NAMES
 from quadctl.robot import Robot
 from quadctl.sim import SensorReading, Simulation, rpy_from_quat
+from quadctl.terrain.stack import HeightfieldStack
 from quadctl.validation import require_int
 
 
@@ -156,6 +157,11 @@ class BatchedWalkVecEnv(VecEnv):
         )
         self._noise = config.randomization is not None and config.randomization.obs_noise > 0
         self._trunk = self.sims[0].trunk_id
+        #: The members' terrain maps, looked up together (None without a height scan or footholds).
+        self.maps = None if config.height_scan is None and config.footholds is None else HeightfieldStack(n)
+        if self.maps is not None:
+            for i, sim in enumerate(self.sims):
+                self.maps.hold(i, sim.heightfield)
         self._scan_points, self._scan_reference = scan_geometry(
             config.height_scan, self.robot.scale.reach, self.scaling.hip_height, self.robot.foot_radius
         )
@@ -204,6 +210,8 @@ class BatchedWalkVecEnv(VecEnv):
             walked = float(self._packed[i, 0]) - self._x_start[i] if self._started[i] else None
             schedule = self.terrains[i]
             schedule.apply(self.sims[i], schedule.next_episode(rng, opts, walked))
+            if self.maps is not None:
+                self.maps.hold(i, self.sims[i].heightfield)
             starts[i] = draw_start(rng, randomize, self.scaling.start_offset)
             if self.perturbed is not None:
                 self.perturbed[i].reset(rng, (np.zeros(4) if self._n_deltas else None, np.zeros(12)), 0.0)
@@ -285,12 +293,8 @@ class BatchedWalkVecEnv(VecEnv):
         scan = self.config.height_scan
         if scan is None:
             return None
-        standing, points = self._scan_reference, self._scan_points
-        rows = []
-        for i, row in zip(ids, packed, strict=True):
-            yaw = rpy_from_quat(*row[3:7].tolist())[2]
-            rows.append(scan_heights(self.sims[i].heightfield, points, row[0:3], yaw, standing, scan.clip))
-        return np.array(rows).reshape(len(ids), scan.size)
+        yaws = [rpy_from_quat(*q)[2] for q in packed[:, 3:7].tolist()]
+        return scan_heights_of(self.maps, ids, self._scan_points, packed[:, 0:3], yaws, self._scan_reference, scan.clip)
 
     # ------------------------------------------------------------------ VecEnv API
     def reset(self) -> VecEnvObs:
@@ -368,7 +372,7 @@ class BatchedWalkVecEnv(VecEnv):
             feet, swing, leg_phase, c.params[:, 1], duty,
             np.array([math.cos(y) for y in yaws]), np.array([math.sin(y) for y in yaws]),
         )  # fmt: skip
-        heights = np.array([lookup(sim.heightfield, x, y) for sim, x, y in zip(self.sims, xs, ys, strict=True)])
+        heights = self.maps.heights_at(np.arange(self.num_envs), xs, ys)
         return self.footholds.offsets(heights, swing, leg_phase, duty)
 
     def step_wait(self) -> VecEnvStepReturn:

@@ -21,12 +21,14 @@ gait parameters), points in x-major order: ``(x[0], y[0]), (x[0], y[1]), ...``.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from quadctl.errors import ConfigError
 from quadctl.terrain import Heightfield
+from quadctl.terrain.stack import HeightfieldStack
 from quadctl.validation import require_float, require_float_tuple
 
 #: Default grid for quadctl's robot [m]: 13 points from 0.15 m behind the trunk to 0.45 m ahead,
@@ -108,12 +110,35 @@ def scan_heights(
 ) -> np.ndarray:
     """The (P,) scan entries (see the module docstring) for the trunk at ``body_pos`` (3,) with
     heading ``yaw`` [rad], at ``points`` (P, 2) of the heading frame [m]; flat ground (height 0)
-    without a heightfield. The single and the batched environment both call this, per
-    environment, so their observations agree bitwise."""
-    c, s = math.cos(yaw), math.sin(yaw)
+    without a heightfield. :func:`scan_heights_of` gives many environments' scans, bitwise alike."""
     bx, by, bz = body_pos.tolist()
-    px, py = points[:, 0], points[:, 1]
-    wx = bx + (c * px - s * py)
-    wy = by + (s * px + c * py)
+    wx, wy = _world_points(points, bx, by, math.cos(yaw), math.sin(yaw))
     ground = np.zeros(len(points)) if heightfield is None else heightfield.heights_at(wx, wy)
     return np.clip(ground - (bz - standing_height), -clip, clip)
+
+
+def scan_heights_of(
+    maps: HeightfieldStack,
+    members: Sequence[int],
+    points: np.ndarray,
+    body_pos: np.ndarray,
+    yaws: Sequence[float],
+    standing_height: float,
+    clip: float,
+) -> np.ndarray:
+    """The (k, P) scans of ``members`` (k,) of ``maps`` with trunks at ``body_pos`` (k, 3) and
+    headings ``yaws`` (k,) [rad]: row ``r`` is :func:`scan_heights` of member ``members[r]``'s
+    heightfield, bitwise (the same operations, on arrays, and the heading's cosine and sine from
+    :mod:`math`, as there)."""
+    c = np.array([math.cos(y) for y in yaws])[:, None]
+    s = np.array([math.sin(y) for y in yaws])[:, None]
+    wx, wy = _world_points(points, body_pos[:, 0:1], body_pos[:, 1:2], c, s)
+    ground = maps.heights_at(members, wx, wy)
+    return np.clip(ground - (body_pos[:, 2:3] - standing_height), -clip, clip)
+
+
+def _world_points(points: np.ndarray, bx, by, c, s) -> tuple[np.ndarray, np.ndarray]:
+    """World (x, y) of heading-frame ``points`` (P, 2) for trunks at (bx, by) with heading
+    cosine ``c`` and sine ``s`` (scalars, or (k, 1) columns for k trunks)."""
+    px, py = points[:, 0], points[:, 1]
+    return bx + (c * px - s * py), by + (s * px + c * py)

@@ -23,6 +23,7 @@ goes on beyond it to ``x_max``, so a trial never walks off the end of its terrai
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -198,19 +199,9 @@ class Heightfield(NamedTuple):
         )
 
     def heights_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        """:meth:`height_at` of many points: (P,) bilinear heights at world (x[i], y[i]) [m]; 0
-        outside the heightfield. Finite coordinates only."""
-        s = self.spec
-        u = (np.asarray(x, dtype=float) - s.x_min) / s.resolution
-        v = (np.asarray(y, dtype=float) + s.half_width) / s.resolution
-        nrow, ncol = self.heights.shape
-        inside = (u >= 0) & (u <= ncol - 1) & (v >= 0) & (v <= nrow - 1)
-        j = np.minimum(np.clip(u, 0, ncol - 1).astype(np.intp), ncol - 2)
-        i = np.minimum(np.clip(v, 0, nrow - 1).astype(np.intp), nrow - 2)
-        fu, fv = u - j, v - i
-        h = self.heights
-        out = (1 - fv) * ((1 - fu) * h[i, j] + fu * h[i, j + 1]) + fv * ((1 - fu) * h[i + 1, j] + fu * h[i + 1, j + 1])
-        return np.where(inside, out, 0.0)
+        """:meth:`height_at` of many points: bilinear heights at world (x, y) [m], of their
+        shape; 0 outside the heightfield. Finite coordinates only."""
+        return bilinear_heights(self.spec, self.heights.shape, lambda i, j: self.heights[i, j], x, y)
 
     def max_height_near(self, x: float, y: float, radius: float) -> float:
         """Largest height within a square of half side ``radius`` around (x, y) [m]."""
@@ -226,6 +217,27 @@ class Heightfield(NamedTuple):
         """Whether (x, y) lies over the generated terrain (not the floor beyond it)."""
         s = self.spec
         return s.x_min <= x <= s.x_max and -s.half_width <= y <= s.half_width
+
+
+def bilinear_heights(
+    grid: TerrainSpec, shape: tuple[int, int], corners: Callable[[np.ndarray, np.ndarray], np.ndarray], x, y
+) -> np.ndarray:
+    """Bilinear heights at world points (x, y) [m] (arrays of one shape) on the (nrow, ncol)
+    ``shape`` grid of ``grid`` (its ``x_min``, ``half_width`` and ``resolution``); 0 outside it.
+    ``corners(i, j)`` gives the grid heights at row and column indices of the points' shape: the
+    one formula of :meth:`Heightfield.heights_at` and
+    :meth:`quadctl.terrain.stack.HeightfieldStack.heights_at`, so that they agree bitwise."""
+    u = (np.asarray(x, dtype=float) - grid.x_min) / grid.resolution
+    v = (np.asarray(y, dtype=float) + grid.half_width) / grid.resolution
+    nrow, ncol = shape
+    inside = (u >= 0) & (u <= ncol - 1) & (v >= 0) & (v <= nrow - 1)
+    j = np.minimum(np.clip(u, 0, ncol - 1).astype(np.intp), ncol - 2)
+    i = np.minimum(np.clip(v, 0, nrow - 1).astype(np.intp), nrow - 2)
+    fu, fv = u - j, v - i
+    out = (1 - fv) * ((1 - fu) * corners(i, j) + fu * corners(i, j + 1)) + fv * (
+        (1 - fu) * corners(i + 1, j) + fu * corners(i + 1, j + 1)
+    )
+    return np.where(inside, out, 0.0)
 
 
 def surface_slope(heights: np.ndarray, resolution: float) -> float:
