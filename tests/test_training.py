@@ -232,10 +232,11 @@ def test_config_validation_and_presets():
     assert both.env.terrain.curriculum == stairs.env.terrain.curriculum  # the stairs experiment's weights
     assert both.env.replace(terrain_curriculum=dear.env.terrain.curriculum) == feet.env
     assert both.to_dict() | {"env": None} == feet.to_dict() | {"env": None}
-    shipped_feet = REPO_ROOT / "policies" / "adaptive_suite_footholds"
-    if (shipped_feet / "policy" / "env.json").is_file():  # the shipped footholds policy is that run
-        assert read_run_config(shipped_feet) == feet
-        assert load_policy(shipped_feet).env == feet.env
+    for folder, recipe in (("adaptive_suite_footholds", feet), ("adaptive_suite_footholds_stairs", both)):
+        shipped_feet = REPO_ROOT / "policies" / folder
+        if (shipped_feet / "policy" / "env.json").is_file():  # each shipped footholds policy is its run
+            assert read_run_config(shipped_feet) == recipe
+            assert load_policy(shipped_feet).env == recipe.env
     # The deployable preset is the shipped deployable policy's recipe: offsets over the searched gait.
     deployable = load_config("deployable")
     from quadctl.gait import PARAM_NAMES, load_gait
