@@ -317,6 +317,11 @@ def main(argv: list[str] | None = None) -> int:
         for k, v in values.items():
             runs.setdefault(k, []).append(v)
 
+    suite_env = None
+    if "suite" in sections:  # read once: every repeat steps the same environment configuration
+        from quadctl.training import load_config
+
+        suite_env = load_config(args.suite_config).env
     for r in range(args.repeats):
         if "ik" in sections:
             ik_us, err, qps, share = time_ik(robot, targets, IKConfig())
@@ -370,9 +375,6 @@ def main(argv: list[str] | None = None) -> int:
                 batched_vs_raw_ratio_zero=ratios["zero"][0] / ratios["zero"][1],
             )
         if "suite" in sections:
-            from quadctl.training.config import load_config
-
-            suite_env = load_config(args.suite_config).env
             b, raw_b = batched_vs_raw(128, "ppo", seed=r, config=suite_env)
             record(
                 suite_batched_sim_s_per_wall_s=b,
