@@ -232,7 +232,19 @@ def test_config_validation_and_presets():
     assert both.env.terrain.curriculum == stairs.env.terrain.curriculum  # the stairs experiment's weights
     assert both.env.replace(terrain_curriculum=dear.env.terrain.curriculum) == feet.env
     assert both.to_dict() | {"env": None} == feet.to_dict() | {"env": None}
-    for folder, recipe in (("adaptive_suite_footholds", feet), ("adaptive_suite_footholds_stairs", both)):
+    # The fall x4 experiment is the footholds-stairs one with the fall penalty four times dearer, nothing else.
+    fall4 = load_config(
+        str(REPO_ROOT / "training/experiments/curriculum_perceptive_z_fall_footholds_stairs_fall1m.yaml")
+    )
+    assert dict(fall4.env.reward_weights) == {"fall": -1_000_000.0}
+    assert fall4.env.replace(reward_weights=dear.env.reward_weights) == both.env
+    assert fall4.to_dict() | {"env": None} == both.to_dict() | {"env": None}
+    shipped = (
+        ("adaptive_suite_footholds", feet),
+        ("adaptive_suite_footholds_stairs", both),
+        ("adaptive_suite_footholds_stairs_fall1m", fall4),
+    )
+    for folder, recipe in shipped:
         shipped_feet = REPO_ROOT / "policies" / folder
         if (shipped_feet / "policy" / "env.json").is_file():  # each shipped footholds policy is its run
             assert read_run_config(shipped_feet) == recipe
