@@ -239,12 +239,12 @@ def test_config_validation_and_presets():
     assert dict(fall4.env.reward_weights) == {"fall": -1_000_000.0}
     assert fall4.env.replace(reward_weights=dear.env.reward_weights) == both.env
     assert fall4.to_dict() | {"env": None} == both.to_dict() | {"env": None}
-    shipped = (
+    footholds_policies = (
         ("adaptive_suite_footholds", feet),
         ("adaptive_suite_footholds_stairs", both),
         ("adaptive_suite_footholds_stairs_fall1m", fall4),
     )
-    for folder, recipe in shipped:
+    for folder, recipe in footholds_policies:
         shipped_feet = REPO_ROOT / "policies" / folder
         if (shipped_feet / "policy" / "env.json").is_file():  # each shipped footholds policy is its run
             assert read_run_config(shipped_feet) == recipe
