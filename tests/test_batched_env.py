@@ -147,6 +147,47 @@ def test_members_follow_the_curriculum_as_single_environments(observation, scan)
     batched.close()
 
 
+def test_members_take_their_terrain_kinds_reward_weights_as_single_environments():
+    from quadctl.envs.curriculum import Curriculum
+    from quadctl.suite import curriculum_terrain
+
+    # Level 5 and 2 s episodes: falls, time-outs and kind changes within the test. Each kind's
+    # overrides show in every step's reward (alive, forward) or in a fall's (fall).
+    cur = Curriculum(kinds=("blocks", "slopes", "stairs_up"), start_level=5)
+    by_kind = {"blocks": {"fall": -7.0}, "slopes": {"alive": 5.0}, "stairs_up": {"forward": 50.0, "forward_cap": 0.2}}
+    config = EnvConfig(
+        terrain=curriculum_terrain(cur),
+        episode_seconds=2.0,
+        randomize=True,
+        reward="suite",
+        reward_weights_by_kind=by_kind,
+    )
+    batched, single = _pair(config, 4, 2)
+    np.testing.assert_array_equal(batched.reset(), single.reset())
+    rng = np.random.default_rng(3)
+    seen: dict[str, set[float]] = {}
+    for _ in range(400):  # 100 steps an episode: at least four episodes each
+        kinds = [env.unwrapped.terrain.spec.kind for env in single.envs]
+        actions = rng.uniform(-1, 1, size=(4, 16)).astype(np.float32)
+        ob_b, _, done_b, _ = batched.step(actions)
+        ob_s, _, done_s, infos = single.step(actions)
+        np.testing.assert_array_equal(ob_b, ob_s)
+        np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
+        np.testing.assert_array_equal(done_b, done_s)
+        for kind, info in zip(kinds, infos, strict=True):
+            seen.setdefault(kind, set()).add(info["reward/alive"])
+            if info["reward/fall"] != 0.0:
+                seen.setdefault("falls on blocks" if kind == "blocks" else "other falls", set()).add(
+                    info["reward/fall"]
+                )
+            if kind == "stairs_up":  # the kind's forward weight and cap: 50 per m/s up to 0.2 m/s
+                assert info["reward/forward"] <= 50.0 * 0.2
+    assert seen["slopes"] == {5.0} and seen["blocks"] == {0.0} and seen["stairs_up"] == {0.0}
+    assert seen.get("falls on blocks") == {-7.0}, seen  # the blocks fell, at their own weight
+    assert seen.get("other falls", {-50_000.0}) == {-50_000.0}  # the others at the suite's
+    batched.close()
+
+
 def test_members_place_their_feet_as_single_environments():
     from dataclasses import replace
 
@@ -172,7 +213,9 @@ def test_members_place_their_feet_as_single_environments():
     batched.close()
 
 
-def test_members_follow_commands_randomisation_and_pushes_as_single_environments():
+# With the bumps' own weights too: the tracking terms on the members' stacked (N,) weights.
+@pytest.mark.parametrize("by_kind", [{}, {"bumps": {"tracking_sigma": 0.3, "stand_still": -1.0, "alive": 0.5}}])
+def test_members_follow_commands_randomisation_and_pushes_as_single_environments(by_kind):
     from quadctl.envs.command_sampling import CommandSampling
     from quadctl.envs.randomization import Randomization
 
@@ -181,6 +224,7 @@ def test_members_follow_commands_randomisation_and_pushes_as_single_environments
         observation="proprio",
         reward="tracking",
         reward_weights={"stand_still": -0.5, "stand_speed": -2.0},
+        reward_weights_by_kind=by_kind,
         commands=CommandSampling(resample_seconds=0.3, stand_probability=0.4, hold_params=True),
         randomization=Randomization(
             friction=(0.5, 1.2),

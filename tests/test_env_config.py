@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from dataclasses import replace
 
 import gymnasium as gym
 import numpy as np
@@ -42,6 +43,15 @@ def test_round_trips_through_yaml_and_json():
     # residual_scale_z likewise: only when set, and unset it is the horizontal scale.
     assert "residual_scale_z" not in EnvConfig().to_dict()
     assert EnvConfig(residual_scale_z=0.04).to_dict()["residual_scale_z"] == 0.04
+    # reward_weights_by_kind likewise; set, it reads back as the same sorted pairs.
+    assert "reward_weights_by_kind" not in EnvConfig().to_dict()
+    by_kind = EnvConfig(reward_weights_by_kind={"slopes": {"fall": -2.0, "alive": 1.0}, "blocks": {"fall": -9.0}})
+    assert by_kind.reward_weights_by_kind == (
+        ("blocks", (("fall", -9.0),)),
+        ("slopes", (("alive", 1.0), ("fall", -2.0))),
+    )
+    for dump, load in ((yaml.safe_dump, yaml.safe_load), (json.dumps, json.loads)):
+        assert EnvConfig.from_dict(load(dump(by_kind.to_dict()))) == by_kind
     # A contiguous pool is stored compactly and read back the same.
     cfg = EnvConfig(terrain=TerrainConfig(world=None, seeds=tuple(range(5, 205))))
     assert cfg.to_dict()["terrain"]["seeds"] == {"start": 5, "count": 200}
@@ -68,6 +78,14 @@ def test_control_dt_is_resolved_and_stored():
         ({"action": "residual", "param_action": "offset"}, r"param_action = 'offset'.*'delta' with action 'residual'"),
         ({"reward": "fast"}, r"unknown reward set"),
         ({"reward_weights": {"speed": 1.0}}, r"unknown reward weight 'speed'"),
+        (
+            {"reward_weights_by_kind": {"ramps": {"fall": -1.0}}},
+            r"reward_weights_by_kind\['ramps'\].*terrain kinds \(bumps, blocks, stairs_up, stairs_down, slopes\)",
+        ),
+        ({"reward_weights_by_kind": {"slopes": {"speed": 1.0}}}, r"unknown reward weight 'speed'"),
+        ({"reward_weights_by_kind": {"slopes": {}}}, r"\['slopes'\] = \{\} .*a non-empty mapping"),
+        ({"reward_weights_by_kind": {"slopes": {"fall": "dear"}}}, r"RewardWeights\.fall = 'dear'"),
+        ({"reward_weights_by_kind": [["slopes", {"fall": 1.0}]]}, r"reward_weights_by_kind = .*a mapping of terrain"),
         ({"randomize": "False"}, r"randomize = 'False'.*true or false"),
         ({"policy_dt": 0.0}, r"policy_dt"),
         ({"policy_dt": float("nan")}, r"policy_dt"),
@@ -90,6 +108,19 @@ def test_control_dt_is_resolved_and_stored():
 def test_bad_fields_are_refused_with_what_is_allowed(data, match):
     with pytest.raises((ConfigError, UnknownNameError), match=match):
         EnvConfig.from_dict(data)
+
+
+def test_kind_weights_override_the_weights_on_their_kind_only():
+    cfg = EnvConfig(
+        reward="suite",
+        reward_weights={"fall": -1e6, "alive": 2.0},
+        reward_weights_by_kind={"slopes": {"fall": -2.5e5}, "stairs_up": {"alive": 0.0, "forward": 10.0}},
+    )
+    assert cfg.weights_for_kind("slopes") == replace(cfg.weights, fall=-2.5e5)  # the kind's on top of the others
+    assert cfg.weights_for_kind("stairs_up") == replace(cfg.weights, alive=0.0, forward=10.0)
+    for kind in ("bumps", "blocks", "stairs_down", None):  # other kinds, and a world file, keep the weights
+        assert cfg.weights_for_kind(kind) == cfg.weights
+    assert cfg.weights.fall == -1e6 and cfg.weights.forward_cap == 1.5
 
 
 def test_keyword_arguments_are_the_config_fields():

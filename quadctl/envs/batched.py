@@ -45,7 +45,7 @@ from quadctl.envs.command_sampling import CommandSchedule
 from quadctl.envs.config import EnvConfig
 from quadctl.envs.height_scan import scan_geometry, scan_heights_of
 from quadctl.envs.randomization import Perturbed
-from quadctl.envs.rewards import tracking_terms
+from quadctl.envs.rewards import stack_weights, tracking_terms
 from quadctl.envs.scaling import env_robot, robot_scaling
 from quadctl.envs.terrain_schedule import TerrainSchedule
 from quadctl.envs.walk import PROPRIO_NOISE, TILT_LIMIT, build_env_world, draw_start, proprio_rows
@@ -120,6 +120,10 @@ class BatchedWalkVecEnv(VecEnv):
             param_action=config.param_action,
         )
         self.weights = self.scaling.weights
+        #: Each member's reward weights for its episode in progress (those of its terrain kind),
+        #: stacked into (N,) arrays when they can differ (``reward_weights_by_kind``), else None.
+        self.member_weights = [self.weights] * n
+        self._stacked_weights = stack_weights(self.member_weights) if self.scaling.kind_weights else None
         adapted = config.adapted_params
         self._n_deltas = len(adapted)
         self._param_cols = [PARAM_NAMES.index(p) for p in adapted]
@@ -209,12 +213,16 @@ class BatchedWalkVecEnv(VecEnv):
             randomize = bool(opts.get("randomize", self.config.randomize))
             walked = float(self._packed[i, 0]) - self._x_start[i] if self._started[i] else None
             schedule = self.terrains[i]
-            schedule.apply(self.sims[i], schedule.next_episode(rng, opts, walked))
+            spec = schedule.next_episode(rng, opts, walked)
+            schedule.apply(self.sims[i], spec)
+            self.member_weights[i] = self.scaling.weights_for(None if spec is None else spec.kind)
             if self.maps is not None:
                 self.maps.hold(i, self.sims[i].heightfield)
             starts[i] = draw_start(rng, randomize, self.scaling.start_offset)
             if self.perturbed is not None:
                 self.perturbed[i].reset(rng, (np.zeros(4) if self._n_deltas else None, np.zeros(12)), 0.0)
+        if self._stacked_weights is not None:
+            self._stacked_weights = stack_weights(self.member_weights)
         c = self.controller
         c.reset(ids)
         standing = c.standing_targets(ids)
@@ -442,7 +450,7 @@ class BatchedWalkVecEnv(VecEnv):
         core: np.ndarray | None,
     ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """Rewards and their terms, (N,) each: ``QuadrupedWalkEnv._get_rew`` on arrays, in its order."""
-        w = self.weights
+        w = self.weights if self._stacked_weights is None else self._stacked_weights
         if self.commands is not None:
             contact = packed[:, 61:65]
             n_match = ((contact == 1.0) != swing).sum(axis=1)
@@ -474,8 +482,8 @@ class BatchedWalkVecEnv(VecEnv):
             "reward/lateral": w.lateral * np.abs(packed[:, 8]),
             "reward/contact": (w.contact_match * n_match + w.contact_mismatch * (4 - n_match)).astype(float),
             "reward/stability": w.stability * (roll * roll + pitch * pitch + yaw * yaw),
-            "reward/alive": np.full(len(vx), float(w.alive)),
-            "reward/fall": np.where(fell, float(w.fall), 0.0),
+            "reward/alive": np.full(len(vx), w.alive, dtype=float),
+            "reward/fall": np.where(fell, w.fall, 0.0),
         }
         total = np.zeros(len(vx))
         for t in terms.values():

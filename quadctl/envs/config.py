@@ -201,6 +201,29 @@ class TerrainConfig:
         return cls(**values)
 
 
+def _kind_overrides(value: Any) -> tuple[tuple[str, tuple[tuple[str, float], ...]], ...]:
+    """``reward_weights_by_kind`` as sorted (kind, sorted (name, weight) pairs) pairs, from a mapping
+    of terrain kinds to mappings of reward weight names to numbers (or those pairs)."""
+    owner, name = "EnvConfig", "reward_weights_by_kind"
+    allowed = f"a mapping of terrain kinds ({', '.join(KINDS)}) to mappings of reward weight names to numbers"
+    pairs = tuple(value.items()) if isinstance(value, dict) else value
+    if not isinstance(pairs, tuple) or not all(isinstance(p, tuple) and len(p) == 2 for p in pairs):
+        raise ConfigError(owner, name, value, allowed)
+    out = []
+    for kind, terms in pairs:
+        if kind not in KINDS:
+            raise ConfigError(owner, f"{name}[{kind!r}]", terms, allowed)
+        items = tuple(terms.items()) if isinstance(terms, dict) else terms
+        if not isinstance(items, tuple) or not items or not all(isinstance(t, tuple) and len(t) == 2 for t in items):
+            raise ConfigError(
+                owner, f"{name}[{kind!r}]", terms, "a non-empty mapping of reward weight names to numbers"
+            )
+        out.append((str(kind), tuple(sorted((str(k), v) for k, v in items))))
+    if len({kind for kind, _ in out}) != len(out):
+        raise ConfigError(owner, name, value, "each terrain kind once")
+    return tuple(sorted(out))
+
+
 def robot_hip_height(name: str) -> float:
     """The nominal hip height of built-in robot ``name`` [m] (quadctl's without loading it)."""
     if name == "quadctl":
@@ -246,6 +269,10 @@ class EnvConfig:
                                                        a foot onto a step
     ``reward``            ``"reference"``              named reward set (``REWARD_SETS``)
     ``reward_weights``    ()                           per-term overrides, (name, weight) pairs
+    ``reward_weights_     ()                           per terrain kind, overrides on top of those
+    by_kind``                                          for the episodes on generated terrain of that
+                                                       kind, (kind, ((name, weight), ...)) pairs: a
+                                                       fall on stairs may cost more than on slopes
     ``policy_dt``         0.02                         policy period [s]
     ``control_dt``        min(policy_dt, 0.02)         controller (gait + IK) period [s]
     ``physics_dt``        None (the world's, 0.002)    physics time step [s]
@@ -281,6 +308,7 @@ class EnvConfig:
     residual_scale_z: float | None = None
     reward: str = "reference"
     reward_weights: tuple[tuple[str, float], ...] = ()
+    reward_weights_by_kind: tuple[tuple[str, tuple[tuple[str, float], ...]], ...] = ()
     policy_dt: float = 0.02
     control_dt: float | None = None
     physics_dt: float | None = None
@@ -317,6 +345,9 @@ class EnvConfig:
             raise ConfigError(owner, "reward_weights", overrides, "a mapping of reward weight names to numbers")
         set_(self, "reward_weights", tuple(sorted((str(k), v) for k, v in overrides)))
         self.weights  # noqa: B018 - validates the set name and every override
+        set_(self, "reward_weights_by_kind", _kind_overrides(self.reward_weights_by_kind))
+        for kind, _ in self.reward_weights_by_kind:
+            self.weights_for_kind(kind)  # validates every override of every kind
         set_(self, "policy_dt", require_float(owner, "policy_dt", self.policy_dt, 0.0, 1.0, low_open=True, unit="s"))
         control_dt = min(self.policy_dt, MAX_CONTROL_DT) if self.control_dt is None else self.control_dt
         set_(self, "control_dt", require_float(owner, "control_dt", control_dt, 0.0, 1.0, low_open=True, unit="s"))
@@ -384,6 +415,14 @@ class EnvConfig:
         """The reward weights: the named set with the overrides applied."""
         return reward_weights(self.reward, dict(self.reward_weights))
 
+    def weights_for_kind(self, kind: str | None) -> RewardWeights:
+        """The reward weights of an episode on generated terrain of ``kind`` (None: a world file):
+        :attr:`weights` with that kind's ``reward_weights_by_kind`` overrides applied on top."""
+        extra = dict(self.reward_weights_by_kind).get(kind)
+        if not extra:
+            return self.weights
+        return reward_weights(self.reward, dict(self.reward_weights) | dict(extra))
+
     @property
     def hip_height(self) -> float:
         """The nominal body height of the gait [m] (the Froude number's length): the gait's, or
@@ -447,6 +486,10 @@ class EnvConfig:
                 continue  # the default, written only when it is not: records made before it stay bitwise
             if f.name == "residual_scale_z" and value is None:
                 continue  # as above
+            if f.name == "reward_weights_by_kind":
+                if value:  # written only when set, as above
+                    d[f.name] = {kind: dict(terms) for kind, terms in value}
+                continue
             if f.name in ("height_scan", "footholds"):
                 if value is not None:  # written only when set, as above
                     d[f.name] = value.to_dict()

@@ -13,7 +13,9 @@ a linear penalty on the trunk's horizontal speed then) with the contact, alive a
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -183,9 +185,26 @@ def tracking_terms(
             0.0,
         ),
         "reward/contact": (w.contact_match * n_match + w.contact_mismatch * (4 - n_match)).astype(float),
-        "reward/alive": np.full(len(n_match), float(w.alive)),
-        "reward/fall": np.where(fell, float(w.fall), 0.0),
+        "reward/alive": np.full(len(n_match), w.alive, dtype=float),
+        "reward/fall": np.where(fell, w.fall, 0.0),
     }
+
+
+def stack_weights(members: Sequence[RewardWeights]) -> SimpleNamespace:
+    """The weights of N environments as one object with :class:`RewardWeights`' attribute names,
+    each an (N,) float64 array, so that the (N,) reward expressions (:func:`tracking_terms`, the
+    batched environment's) take them as they take one set's numbers. ``forward_cap`` is None when
+    no member has a cap, else +inf where a member has none (``vx > inf`` is never true)."""
+    stacked = {
+        name: np.array([getattr(w, name) for w in members], dtype=float)
+        for name in RewardWeights.field_names()
+        if name != "forward_cap"
+    }
+    caps = [w.forward_cap for w in members]
+    stacked["forward_cap"] = (
+        None if all(c is None for c in caps) else np.array([math.inf if c is None else c for c in caps], dtype=float)
+    )
+    return SimpleNamespace(**stacked)
 
 
 def reward_weights(name: str, overrides: dict[str, float] | None = None) -> RewardWeights:

@@ -48,6 +48,8 @@ class EnvScaling(NamedTuple):
             hip-height ratio; ``residual_scale`` when that is None).
         weights: the reward weights (forward and lateral terms per unit of scaled speed, the
             forward cap in scaled speed).
+        kind_weights: the weights of episodes on each terrain kind with its own overrides
+            (``EnvConfig.reward_weights_by_kind``), scaled as ``weights``; see :meth:`weights_for`.
         start_offset: the start perturbation in x and y [m] (with the reach).
         hip_height: the robot's nominal hip height [m] (terrain levels are relative to it).
     """
@@ -59,6 +61,11 @@ class EnvScaling(NamedTuple):
     weights: RewardWeights
     start_offset: float
     hip_height: float
+    kind_weights: dict[str, RewardWeights]
+
+    def weights_for(self, kind: str | None) -> RewardWeights:
+        """The reward weights of an episode on generated terrain of ``kind`` (None on a world file)."""
+        return self.kind_weights.get(kind, self.weights)
 
     @property
     def residual_bounds(self) -> np.ndarray:
@@ -85,17 +92,21 @@ def param_action_scales(config: EnvConfig, ranges: GaitRanges, factors: dict[str
     return {name: PARAM_DELTA_SCALES[name] * factors[name] for name in PARAM_DELTA_SCALES}
 
 
+def scaled_weights(w: RewardWeights, speed: float) -> RewardWeights:
+    """``w`` for a robot whose speeds are ``speed`` times quadctl's: the forward and lateral terms
+    per unit of scaled speed, the forward cap in scaled speed."""
+    return replace(
+        w,
+        forward=w.forward / speed,
+        lateral=w.lateral / speed,
+        forward_cap=None if w.forward_cap is None else w.forward_cap * speed,
+    )
+
+
 def robot_scaling(config: EnvConfig, robot: Robot) -> EnvScaling:
     """The numbers of ``config``'s environment on ``robot`` (see the module docstring)."""
     s = robot.scale
     factors = {"step_height": s.height, "step_length": s.reach, "cycle_time": s.time, "body_height": s.height}
-    w = config.weights
-    weights = replace(
-        w,
-        forward=w.forward / s.speed,
-        lateral=w.lateral / s.speed,
-        forward_cap=None if w.forward_cap is None else w.forward_cap * s.speed,
-    )
     ranges = GaitRanges.for_robot(robot)
     return EnvScaling(
         ranges=ranges,
@@ -104,7 +115,10 @@ def robot_scaling(config: EnvConfig, robot: Robot) -> EnvScaling:
         residual_scale_z=config.residual_scale * s.reach
         if config.residual_scale_z is None
         else config.residual_scale_z * s.height,
-        weights=weights,
+        weights=scaled_weights(config.weights, s.speed),
         start_offset=START_OFFSET * s.reach,
         hip_height=robot.nominal_hip_height,
+        kind_weights={
+            kind: scaled_weights(config.weights_for_kind(kind), s.speed) for kind, _ in config.reward_weights_by_kind
+        },
     )

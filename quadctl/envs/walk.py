@@ -343,6 +343,7 @@ class QuadrupedWalkEnv(gym.Env):
             command_config=None if config.commands is None else config.commands.command_config(),
             param_action=config.param_action,
         )
+        #: The reward weights of the episode in progress (those of its terrain kind).
         self.weights = self.scaling.weights
         self.render_mode = render_mode
         self._renderer: mujoco.Renderer | None = None
@@ -495,6 +496,7 @@ class QuadrupedWalkEnv(gym.Env):
         walked = None if self._reading is None else float(self._reading.body_pos[0]) - self._x_start
         spec = self.terrain.next_episode(self.np_random, options, walked)
         self.terrain.apply(self.sim, spec)
+        self.weights = self.scaling.weights_for(None if spec is None else spec.kind)
         x, y, yaw = draw_start(self.np_random, randomize, self.scaling.start_offset)
         if self.perturbed is not None:
             self.perturbed.reset(self.np_random, self._zero_split, 0.0)
