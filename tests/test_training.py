@@ -247,6 +247,19 @@ def test_config_validation_and_presets():
         assert dict(other.env.reward_weights) == {"fall": weight}
         assert other.env.replace(reward_weights=dear.env.reward_weights) == both.env
         assert other.to_dict() | {"env": None} == both.to_dict() | {"env": None}
+    # The smooth-ground experiment is the fall x4 one with falls on bumps and slopes at -250,000, nothing else.
+    smooth = load_config(
+        str(REPO_ROOT / "training/experiments/curriculum_perceptive_z_fall_footholds_stairs_fall1m_smooth250k.yaml")
+    )
+    assert smooth.env.reward_weights_by_kind == (
+        ("bumps", (("fall", -250_000.0),)),
+        ("slopes", (("fall", -250_000.0),)),
+    )
+    assert smooth.env.replace(reward_weights_by_kind=()) == fall4.env
+    assert smooth.to_dict() | {"env": None} == fall4.to_dict() | {"env": None}
+    assert (
+        smooth.env.weights_for_kind("slopes").fall == -250_000.0 and smooth.env.weights_for_kind("blocks").fall == -1e6
+    )
     footholds_policies = (
         ("adaptive_suite_footholds", feet),
         ("adaptive_suite_footholds_stairs", both),
