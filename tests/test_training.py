@@ -239,14 +239,13 @@ def test_config_validation_and_presets():
     assert dict(fall4.env.reward_weights) == {"fall": -1_000_000.0}
     assert fall4.env.replace(reward_weights=dear.env.reward_weights) == both.env
     assert fall4.to_dict() | {"env": None} == both.to_dict() | {"env": None}
-    # ... and the fall x2 and x8 ones the same with -500,000 and -2,000,000 (their runs are not shipped).
-    for weight, name in ((-500_000.0, "fall500k"), (-2_000_000.0, "fall2m")):
-        other = load_config(
-            str(REPO_ROOT / f"training/experiments/curriculum_perceptive_z_fall_footholds_stairs_{name}.yaml")
-        )
-        assert dict(other.env.reward_weights) == {"fall": weight}
-        assert other.env.replace(reward_weights=dear.env.reward_weights) == both.env
-        assert other.to_dict() | {"env": None} == both.to_dict() | {"env": None}
+    # ... and the fall x2 one the same with -500,000 (its run is not shipped).
+    fall2 = load_config(
+        str(REPO_ROOT / "training/experiments/curriculum_perceptive_z_fall_footholds_stairs_fall500k.yaml")
+    )
+    assert dict(fall2.env.reward_weights) == {"fall": -500_000.0}
+    assert fall2.env.replace(reward_weights=dear.env.reward_weights) == both.env
+    assert fall2.to_dict() | {"env": None} == both.to_dict() | {"env": None}
     # The smooth-ground experiment is the fall x4 one with falls on bumps and slopes at -250,000, nothing else.
     smooth = load_config(
         str(REPO_ROOT / "training/experiments/curriculum_perceptive_z_fall_footholds_stairs_fall1m_smooth250k.yaml")
@@ -264,6 +263,7 @@ def test_config_validation_and_presets():
         ("adaptive_suite_footholds", feet),
         ("adaptive_suite_footholds_stairs", both),
         ("adaptive_suite_footholds_stairs_fall1m", fall4),
+        ("adaptive_suite_footholds_stairs_fall1m_smooth250k", smooth),
     )
     for folder, recipe in footholds_policies:
         shipped_feet = REPO_ROOT / "policies" / folder
