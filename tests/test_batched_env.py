@@ -32,14 +32,15 @@ def _pair(config: EnvConfig, n: int, n_threads: int):
     return batched, single
 
 
-def _step_alike(batched, single, actions: np.ndarray) -> np.ndarray:
-    """Step both with ``actions``; their observations, float64 rewards and dones must agree bitwise."""
+def _step_alike(batched, single, actions: np.ndarray) -> tuple[np.ndarray, list[dict]]:
+    """Step both with ``actions``; their observations, float64 rewards and dones must agree bitwise.
+    Returns the observations and the single environments' infos (with the reward terms)."""
     ob, _, db, _ = batched.step(actions)
-    os_, _, ds, _ = single.step(actions)
+    os_, _, ds, infos = single.step(actions)
     np.testing.assert_array_equal(ob, os_)
     np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
     np.testing.assert_array_equal(db, ds)
-    return ob
+    return ob, infos
 
 
 @pytest.mark.parametrize(
@@ -135,7 +136,7 @@ def test_members_follow_the_curriculum_as_single_environments(observation, scan)
     scan_spread = 0.0
     for _ in range(120):  # 30 steps an episode: four episodes each, on changing kinds and levels
         actions = rng.uniform(-1, 1, size=(4, 16)).astype(np.float32)
-        ob = _step_alike(batched, single, actions)
+        ob, _ = _step_alike(batched, single, actions)
         if scan:  # the scan ends the observation and sees the terrain's relief
             tail = ob[:, -config.height_scan.size :]
             scan_spread = max(scan_spread, float((tail.max(axis=1) - tail.min(axis=1)).max()))
@@ -169,11 +170,7 @@ def test_members_take_their_terrain_kinds_reward_weights_as_single_environments(
     for _ in range(400):  # 100 steps an episode: at least four episodes each
         kinds = [env.unwrapped.terrain.spec.kind for env in single.envs]
         actions = rng.uniform(-1, 1, size=(4, 16)).astype(np.float32)
-        ob_b, _, done_b, _ = batched.step(actions)
-        ob_s, _, done_s, infos = single.step(actions)
-        np.testing.assert_array_equal(ob_b, ob_s)
-        np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
-        np.testing.assert_array_equal(done_b, done_s)
+        _, infos = _step_alike(batched, single, actions)
         for kind, info in zip(kinds, infos, strict=True):
             seen.setdefault(kind, set()).add(info["reward/alive"])
             if info["reward/fall"] != 0.0:
@@ -246,11 +243,7 @@ def test_members_follow_commands_randomisation_and_pushes_as_single_environments
     rng = np.random.default_rng(4)
     for _ in range(130):
         actions = rng.uniform(-1, 1, size=(4, 16)).astype(np.float32)
-        ob, _, db, _ = batched.step(actions)
-        os_, _, ds, _infos = single.step(actions)
-        np.testing.assert_array_equal(ob, os_)
-        np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
-        np.testing.assert_array_equal(db, ds)
+        _step_alike(batched, single, actions)
     for k, env in enumerate(single.envs):
         assert batched.commands[k].command == env.unwrapped.commands.command
         assert batched.perturbed[k].draw == env.unwrapped.perturbed.draw
