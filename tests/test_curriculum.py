@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -133,7 +135,8 @@ def test_select_checkpoint_validates_a_curriculum_run_on_each_of_its_kinds(tmp_p
     from quadctl.training import TrainConfig, train
 
     config = TrainConfig(
-        env=EnvConfig(terrain=curriculum_terrain(CUR), episode_seconds=1.0, randomize=True),
+        # Courses 0.1 m wide: starts perturbed by up to 0.2 m sideways leave them in most trials.
+        env=EnvConfig(terrain=replace(curriculum_terrain(CUR), half_width=0.05), episode_seconds=1.0, randomize=True),
         total_timesteps=512,
         n_envs=2,
         n_steps=256,
@@ -165,6 +168,8 @@ def test_select_checkpoint_validates_a_curriculum_run_on_each_of_its_kinds(tmp_p
     assert sorted(row["per_terrain"]) == sorted(labels)
     parts = row["per_terrain"].values()
     assert row["trials"] == 4 and row["falls"] == sum(p["falls"] for p in parts)
+    # Trials that left the terrain are reported in total, not counted by the rule.
+    assert row["left_terrain"] == sum(p["left_terrain"] for p in parts) > 0
     assert row["distance_mean"] == pytest.approx(np.mean([p["distance_mean"] for p in parts]))
 
 

@@ -295,6 +295,7 @@ def main(argv: list[str] | None = None) -> int:
                 row = {
                     "trials": sum(r["trials"] for r in parts.values()),
                     "falls": sum(r["falls"] for r in parts.values()),
+                    "left_terrain": sum(r["left_terrain"] for r in parts.values()),
                     "distance_mean": float(np.mean([r["distance_mean"] for r in parts.values()])),
                     "distance_std": float("nan"),
                     "distance_min": min(r["distance_min"] for r in parts.values()),
@@ -310,7 +311,8 @@ def main(argv: list[str] | None = None) -> int:
             )
             print(
                 f"{ckpt.name}: distance {row['distance_mean']:6.2f} +- {row['distance_std']:5.2f} m, "
-                f"min {row['distance_min']:6.2f}, falls {row['falls']}/{row['trials']}{at_corner}",
+                f"min {row['distance_min']:6.2f}, falls {row['falls']}/{row['trials']}, "
+                f"left the terrain {row['left_terrain']}/{row['trials']}{at_corner}",
                 flush=True,
             )
     if not rows:
@@ -340,6 +342,9 @@ def main(argv: list[str] | None = None) -> int:
         )
     else:
         figure = f"falls {best['falls']}, distance {best['distance_mean']:.2f} m"
+        # Rows reused from a record written before the total was stored carry it per terrain only.
+        left = best.get("left_terrain", sum(r["left_terrain"] for r in best.get("per_terrain", {}).values()))
+        figure += f", left the terrain {left}/{best['trials']} (not counted by the rule)"
     print(f"chosen: {best['checkpoint']} ({figure})")
     if args.export is not None:
         out = args.export
