@@ -259,6 +259,18 @@ def test_config_validation_and_presets():
     assert (
         smooth.env.weights_for_kind("slopes").fall == -250_000.0 and smooth.env.weights_for_kind("blocks").fall == -1e6
     )
+    # The sideways experiment is the smooth-ground one with the lateral-speed penalty at -1,000, nothing else.
+    sideways = load_config(
+        str(
+            REPO_ROOT
+            / "training/experiments/curriculum_perceptive_z_fall_footholds_stairs_fall1m_smooth250k_lat1k.yaml"
+        )
+    )
+    assert dict(sideways.env.reward_weights) == {"fall": -1_000_000.0, "lateral": -1_000.0}
+    assert sideways.env.replace(reward_weights=fall4.env.reward_weights) == smooth.env
+    assert sideways.to_dict() | {"env": None} == smooth.to_dict() | {"env": None}
+    slopes = sideways.env.weights_for_kind("slopes")
+    assert (slopes.fall, slopes.lateral) == (-250_000.0, -1_000.0)  # the kind's fall on top of the lateral term
     footholds_policies = (
         ("adaptive_suite_footholds", feet),
         ("adaptive_suite_footholds_stairs", both),
