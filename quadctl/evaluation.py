@@ -54,6 +54,8 @@ class TrialResult:
             model of ``robot.xml`` cannot drive a joint past its 12 rad/s no-load speed).
         left_terrain: the trunk left the generated terrain's extent (False on a world file).
         left_terrain_time: when it first did [s], else None.
+        left_terrain_distance: the distance along the initial heading at that moment [m], else
+            None: what the trial walked on its terrain.
         completed: crossed the course's finish line without falling (None without one).
         energy: mechanical energy of the servos over the trial [J].
         cost_of_transport: energy / (m g distance), NaN when the distance is not positive.
@@ -70,11 +72,17 @@ class TrialResult:
     max_joint_speed: float = 0.0
     left_terrain: bool = False
     left_terrain_time: float | None = None
+    left_terrain_distance: float | None = None
     completed: bool | None = None
     energy: float = 0.0
     cost_of_transport: float = float("nan")
     t: list[float] = field(default_factory=list, repr=False)
     x: list[float] = field(default_factory=list, repr=False)
+
+    @property
+    def on_terrain_distance(self) -> float:
+        """The distance walked before the trunk first left the terrain (all of it if it never did) [m]."""
+        return self.distance if self.left_terrain_distance is None else self.left_terrain_distance
 
     def summary(self) -> dict:
         d = asdict(self)
@@ -143,6 +151,7 @@ def run_trial(
     hf = sim.heightfield
     finish = None if hf is None else hf.spec.finish
     left_time: float | None = None
+    left_distance: float | None = None
     crossed = False
     energy = 0.0
     steps = round(seconds / env.dt_policy)
@@ -151,14 +160,15 @@ def run_trial(
         energy += sim.joint_power() * env.dt_policy
         r = sim.read()
         x_now, y_now = float(r.body_pos[0]), float(r.body_pos[1])
+        d = r.body_pos[:2] - p0
         if hf is not None and left_time is None and not hf.contains(x_now, y_now):
             left_time = sim.time - t0
+            left_distance = float(d @ heading)
         if finish is not None and x_now >= finish:
             crossed = True
         rpy = quat_to_rpy(r.body_quat)
         max_tilt = max(max_tilt, float(np.degrees(np.abs(rpy[:2]).max())))
         max_dq = max(max_dq, float(np.abs(r.dq).max()))
-        d = r.body_pos[:2] - p0
         ts.append(sim.time - t0)
         xs.append(float(d @ heading))
         if on_step is not None:
@@ -185,6 +195,7 @@ def run_trial(
         max_joint_speed=max_dq,
         left_terrain=left_time is not None,
         left_terrain_time=left_time,
+        left_terrain_distance=left_distance,
         completed=None if finish is None else (crossed and not fell),
         energy=energy,
         cost_of_transport=energy / (weight * distance) if distance > 0 else float("nan"),
@@ -261,7 +272,9 @@ class RowSummary:
     ``distance_ci_low``/``distance_ci_high``: the 95 % confidence interval of the mean distance, a
     percentile bootstrap over the trials (:func:`bootstrap_ci`). ``completion_rate``: the share of
     trials that completed the course (NaN without a finish line). ``left_terrain``: trials that
-    walked off their terrain. ``cost_of_transport``: the mean over trials that moved forward.
+    walked off their terrain, ``on_terrain_distance_mean`` the mean distance counted only up to
+    where a trial first left it (:attr:`TrialResult.on_terrain_distance`). ``cost_of_transport``:
+    the mean over trials that moved forward.
     """
 
     controller: str
@@ -282,6 +295,7 @@ class RowSummary:
     completion_rate: float = float("nan")
     left_terrain: int = 0
     cost_of_transport: float = float("nan")
+    on_terrain_distance_mean: float = float("nan")
 
     @classmethod
     def from_trials(cls, controller: str, terrain: str, trials: list[TrialResult], hip_height: float) -> RowSummary:
@@ -311,6 +325,7 @@ class RowSummary:
             completion_rate=float(np.mean(completed)) if completed else float("nan"),
             left_terrain=int(sum(t.left_terrain for t in trials)),
             cost_of_transport=float(np.mean(cot)) if cot else float("nan"),
+            on_terrain_distance_mean=float(np.mean([t.on_terrain_distance for t in trials])),
         )
 
 

@@ -10,8 +10,9 @@ Rows, per kind and level (:mod:`quadctl.suite`), each on the same test terrains 
 
 Every headline ratio is a learned controller's mean distance over the tuned fixed gait's. Each
 row reports the mean distance with its 95 % bootstrap interval, the completion rate (trials that
-crossed the finish line), falls, trials that left their terrain, cost of transport and Froude
-number. :func:`write_report` writes them as JSON, a Markdown table and a PNG.
+crossed the finish line), falls, trials that left their terrain, the mean distance counted only
+up to where a trial first left its terrain ("On terrain"), cost of transport and Froude number.
+:func:`write_report` writes them as JSON, a Markdown table and a PNG.
 """
 
 from __future__ import annotations
@@ -104,7 +105,8 @@ def _fmt(r: RowSummary) -> str:
     done = "" if np.isnan(r.completion_rate) else f"{100 * r.completion_rate:.0f}%"
     return (
         f"{r.distance_mean:.2f} [{r.distance_ci_low:.2f}, {r.distance_ci_high:.2f}] m | {done} | "
-        f"{r.falls}/{r.trials} | {r.left_terrain} | {r.cost_of_transport:.2f} | {r.froude:.2f}"
+        f"{r.falls}/{r.trials} | {r.left_terrain} | {r.on_terrain_distance_mean:.2f} m | "
+        f"{r.cost_of_transport:.2f} | {r.froude:.2f}"
     )
 
 
@@ -124,10 +126,9 @@ def markdown_table(rows: list[SuiteRow]) -> str:
     refs = [(name, header) for k, (name, header) in enumerate(REFERENCE_ROWS) if k == 0 or name in present]
     base = {name: {(r.kind, r.level): r.summary for r in rows if r.controller == name} for name, _ in refs}
     lines = [
-        "| Terrain | Level | Controller | Distance [95% CI] | Completed | Falls | Left terrain | CoT | Froude | "
-        + " | ".join(header for _, header in refs)
-        + " |",
-        "|---|---|---|---|---|---|---|---|---|" + "---|" * len(refs),
+        "| Terrain | Level | Controller | Distance [95% CI] | Completed | Falls | Left terrain | On terrain | CoT "
+        "| Froude | " + " | ".join(header for _, header in refs) + " |",
+        "|---|---|---|---|---|---|---|---|---|---|" + "---|" * len(refs),
     ]
     for r in rows:
         ratios = []

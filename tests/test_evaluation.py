@@ -79,11 +79,17 @@ def test_trials_report_leaving_the_terrain_completing_the_course_and_energy():
     t = run_trial(short, zero_policy(short), seconds=17.0, seed=0, terrain_seed=7)
     assert not t.fell and t.distance > 3.5  # it walks past the end of its 3.5 m of terrain ...
     assert t.left_terrain and 5.0 < t.left_terrain_time < 17.0  # ... and the trial says when it left it
+    # ... and where: the trunk crosses x = 2.5 m about 2.5 m from its start near x = 0
+    assert 2.0 < t.left_terrain_distance < 3.0 and t.on_terrain_distance == t.left_terrain_distance
     assert t.completed is True  # and it crossed the finish line at 1.5 m
     assert t.energy > 0 and 0.5 < t.cost_of_transport < 20.0
     long = make_env(EnvConfig(terrain=TerrainConfig(x_max=30.0, finish=25.0, **course), episode_seconds=18.0))
-    t = run_trial(long, zero_policy(long), seconds=17.0, seed=0, terrain_seed=7)
-    assert not t.left_terrain and t.left_terrain_time is None and t.completed is False
+    stays = run_trial(long, zero_policy(long), seconds=17.0, seed=0, terrain_seed=7)
+    assert not stays.left_terrain and stays.left_terrain_time is None and stays.completed is False
+    assert stays.left_terrain_distance is None and stays.on_terrain_distance == stays.distance
+    row = RowSummary.from_trials("Default gait", "bumps L1", [t, stays], hip_height=0.2)
+    assert row.left_terrain == 1 and row.distance_mean == (t.distance + stays.distance) / 2
+    assert row.on_terrain_distance_mean == (t.left_terrain_distance + stays.distance) / 2 < row.distance_mean
     flat = make_env(EnvConfig(terrain=TerrainConfig(world="flat"), episode_seconds=3.0))
     t = run_trial(flat, zero_policy(flat), seconds=2.0, seed=0)
     assert t.completed is None and not t.left_terrain  # a world file: no course, no terrain to leave

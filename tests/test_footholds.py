@@ -143,14 +143,17 @@ def test_the_suite_table_divides_by_both_tuned_gaits():
         values = {f.name: 0.0 for f in dataclasses.fields(RowSummary)}
         values.update(controller=controller, terrain="test", trials=20, falls=0, left_terrain=0)
         values.update(distance_mean=distance, distance_ci_low=distance, distance_ci_high=distance)
+        values.update(on_terrain_distance_mean=distance / 2)  # as if every trial left at half way
         return SuiteRow(controller, "stairs_up", 3, RowSummary(**values))
 
     plain = [row("Tuned fixed gait", 1.0), row("Adaptive RL", 3.0)]
     assert "vs tuned + footholds" not in markdown_table(plain)
     table = markdown_table([*plain, row("Tuned fixed gait + footholds", 4.0)])
     assert "| vs tuned fixed gait | vs tuned + footholds |" in table.splitlines()[0]
-    assert "| Adaptive RL | 3.00 [3.00, 3.00] m | 0% | 0/20 | 0 | 0.00 | 0.00 | 3.00x | 0.75x |" in table
-    assert "| Tuned fixed gait + footholds | 4.00 [4.00, 4.00] m | 0% | 0/20 | 0 | 0.00 | 0.00 | 4.00x |  |" in table
+    assert "| Left terrain | On terrain | CoT | Froude |" in table.splitlines()[0]
+    assert "| Adaptive RL | 3.00 [3.00, 3.00] m | 0% | 0/20 | 0 | 1.50 m | 0.00 | 0.00 | 3.00x | 0.75x |" in table
+    feet = "| Tuned fixed gait + footholds | 4.00 [4.00, 4.00] m | 0% | 0/20 | 0 | 2.00 m | 0.00 | 0.00 | 4.00x |  |"
+    assert feet in table
 
 
 def test_on_flat_ground_footholds_change_nothing():
