@@ -277,6 +277,7 @@ def test_config_validation_and_presets():
         ("adaptive_suite_footholds_stairs_fall1m", fall4),
         ("adaptive_suite_footholds_stairs_fall1m_smooth250k", smooth),
         ("adaptive_suite_footholds_stairs_fall1m_smooth250k_lat1k", sideways),
+        ("adaptive_suite_footholds_stairs_fall1m_smooth250k_lat1k_seed1", replace(sideways, seed=1)),
     )
     for folder, recipe in footholds_policies:
         shipped_feet = REPO_ROOT / "policies" / folder
