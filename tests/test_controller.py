@@ -4,7 +4,7 @@ the bitwise-unchanged behaviour without a command."""
 
 from __future__ import annotations
 
-import hashlib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -128,46 +128,48 @@ def test_ik_failure_holds_last_good_targets(robot):
 
 #: sha256 of the q_target (and p_feet_target) bytes of the seeded 300-tick runs in
 #: _no_command_run, recorded with the code before commands existed (commit 925d7f5).
-NO_COMMAND_HASHES = {
-    "baseline": (
-        "25b1b32e938f83dea832011c4bf8ab39edaf499afae5d54bf2141cb8a351b2df",
-        "375e9bd720cc62fc22321ef16e2c1932bdd2f2c848083c87f1d0c14009e78922",
-    ),
-    "adaptive": (
-        "7d20a050574149f21408ad1fb412396d6fb82e6817205cbe8db47b34a30ffdaa",
-        "964307836c3ca15e53680629750b33e77924c81be8ded7d599841a3f5914947c",
-    ),
-}
+#: q_target and foot targets of the seeded 300-tick run below, written by the code before commands
+#: existed (commit e2cfc32^; np.savez_compressed, read without pickle). Foot targets are compared
+#: bitwise; joint targets to 1e-9 rad: the IK's floating-point kernels differ across CPUs in the
+#: last bits (SHA-256 of the adaptive q_target: 7d20a050... on the machine that first recorded it,
+#: 38edce4e... on an AMD EPYC, where e2cfc32^ and this code give the same bytes).
+NO_COMMAND_REFERENCE = Path(__file__).parent / "data" / "no_command_reference.npz"
 
 
-def _no_command_run(controller) -> tuple[str, str]:
+def _no_command_run(controller) -> tuple[np.ndarray, np.ndarray]:
     rng = np.random.default_rng(2026)
-    hq, hp = hashlib.sha256(), hashlib.sha256()
+    q, p = [], []
     for t in range(300):
         rpy = np.array([rng.normal(0, 0.05), rng.normal(0, 0.05), rng.normal(0, 0.1)])
         if isinstance(controller, AdaptiveController):
             deltas = rng.uniform(-1, 1, 4) * np.array([0.002, 0.004, 0.01, 0.002])
             controller.apply_action(deltas, rng.uniform(-0.01, 0.01, 12).tolist())
         out = controller.step(0.02, None if t % 7 == 3 else rpy)
-        hq.update(np.ascontiguousarray(out.q_target, dtype=np.float64).tobytes())
-        hp.update(np.ascontiguousarray(out.p_feet_target, dtype=np.float64).tobytes())
-    return hq.hexdigest(), hp.hexdigest()
+        q.append(np.array(out.q_target, dtype=np.float64))
+        p.append(np.array(out.p_feet_target, dtype=np.float64))
+    return np.array(q), np.array(p)
+
+
+def _assert_before_commands(run: tuple[np.ndarray, np.ndarray], kind: str) -> None:
+    with np.load(NO_COMMAND_REFERENCE, allow_pickle=False) as ref:
+        np.testing.assert_array_equal(run[1], ref[f"{kind}_p"])
+        np.testing.assert_allclose(run[0], ref[f"{kind}_q"], rtol=0.0, atol=1e-9)
 
 
 @pytest.mark.parametrize("kind", ["baseline", "adaptive"])
-def test_no_command_is_bitwise_the_code_before_commands(robot, kind):
+def test_no_command_is_the_code_before_commands(robot, kind):
     """With no command ever set, a seeded 300-tick run (tilt, heading, open-loop ticks, random
-    actions) gives the very q_target and foot-target bytes the code gave before commands existed;
-    a body_velocity given without a command changes nothing."""
+    actions) gives the foot targets (bitwise) and joint targets (to 1e-9 rad) the code gave before
+    commands existed; a body_velocity given without a command changes nothing."""
     make = BaselineController if kind == "baseline" else AdaptiveController
-    assert _no_command_run(make(robot)) == NO_COMMAND_HASHES[kind]
-    assert _no_command_run(make(robot, params=GaitParams(pattern="trot", duty_factor=0.5))) == NO_COMMAND_HASHES[kind]
+    _assert_before_commands(_no_command_run(make(robot)), kind)
+    _assert_before_commands(_no_command_run(make(robot, params=GaitParams(pattern="trot", duty_factor=0.5))), kind)
     c = make(robot)
     assert c.command is None
     c.set_command(0.3, 0.0, 0.0)
     c.clear_command()
     c.reset()
-    assert _no_command_run(c) == NO_COMMAND_HASHES[kind]
+    _assert_before_commands(_no_command_run(c), kind)
     a, b = make(robot), make(robot)
     for t in range(20):
         assert_equal_outputs(a.step(0.02, np.zeros(3)), b.step(0.02, np.zeros(3), body_velocity=np.full(3, 0.1 * t)))

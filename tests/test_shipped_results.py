@@ -3,10 +3,11 @@ README's table on its first two trials per row, through ``training/evaluate.py``
 
 The recorded distances were produced by the code before the environment-contract refactor
 (``EnvConfig``): they must not change while the dynamics do not. MuJoCo and the controller are
-bitwise reproducible across the x86-64 machines we ran on; torch's float32 kernels are not (they
-are chosen by CPU capability, and an AVX2 machine rounds the policy's actions differently, which a
-17 s walk amplifies to about 0.2 % in distance). So the learned rows are compared exactly where the
-CPU capability is the one they were recorded with, and to 1 % elsewhere.
+bitwise reproducible across the x86-64 machines we ran on for the default gait; torch's float32
+kernels are not (an AVX2 machine rounds the policy's actions differently, which a 17 s walk
+amplifies to about 0.2 % in distance, and an AMD EPYC that torch also reports as AVX512 gave
+0.4 %). torch's CPU capability does not tell which machines agree to the bit, so the baseline
+rows are compared exactly and the learned rows to 1 % everywhere.
 """
 
 from __future__ import annotations
@@ -25,26 +26,21 @@ RECORDED = {
     "Adaptive RL | flat": [21.947831193248714, 22.230794930939503],
     "Residual RL | rough L4 (held out)": [10.379032393445147, 10.83083222663331],
 }
-#: torch.backends.cpu.get_cpu_capability() of the machine that recorded the learned rows.
-RECORDED_CPU_CAPABILITY = "AVX512"
 
 
 @pytest.mark.skipif(
     not (REPO_ROOT / "policies" / "adaptive_gait" / "final_model.zip").is_file(), reason="no shipped policies"
 )
 def test_evaluate_reproduces_the_recorded_trials(tmp_path):
-    import torch
-
     evaluate = load_script("training/evaluate.py")
     out = tmp_path / "evaluation.json"
     assert evaluate.main(["--trials", "2", "--json", str(out), "--plot", str(tmp_path / "xt.png")]) == 0
     detail = json.loads(out.read_text())["trials_detail"]
     assert sorted(detail) == sorted(RECORDED)
-    exact = torch.backends.cpu.get_cpu_capability() == RECORDED_CPU_CAPABILITY
     for row, expected in RECORDED.items():
         got = [t["distance"] for t in detail[row]]
         assert not any(t["fell"] for t in detail[row]), row
-        if row.startswith("Baseline") or exact:
+        if row.startswith("Baseline"):
             assert got == expected, row  # to the last bit
         else:
             assert got == pytest.approx(expected, rel=0.01), row
