@@ -160,17 +160,17 @@ def run_trial(
         energy += sim.joint_power() * env.dt_policy
         r = sim.read()
         x_now, y_now = float(r.body_pos[0]), float(r.body_pos[1])
-        d = r.body_pos[:2] - p0
+        along = float((r.body_pos[:2] - p0) @ heading)
         if hf is not None and left_time is None and not hf.contains(x_now, y_now):
             left_time = sim.time - t0
-            left_distance = float(d @ heading)
+            left_distance = along
         if finish is not None and x_now >= finish:
             crossed = True
         rpy = quat_to_rpy(r.body_quat)
         max_tilt = max(max_tilt, float(np.degrees(np.abs(rpy[:2]).max())))
         max_dq = max(max_dq, float(np.abs(r.dq).max()))
         ts.append(sim.time - t0)
-        xs.append(float(d @ heading))
+        xs.append(along)
         if on_step is not None:
             on_step(env)
         low = r.body_pos[2] - sim.terrain_height(r.body_pos[0], r.body_pos[1]) < FALL_HEIGHT * env.robot.scale.height
