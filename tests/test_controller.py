@@ -126,13 +126,11 @@ def test_ik_failure_holds_last_good_targets(robot):
 
 # ---------------------------------------------------------------------------- commands
 
-#: sha256 of the q_target (and p_feet_target) bytes of the seeded 300-tick runs in
-#: _no_command_run, recorded with the code before commands existed (commit 925d7f5).
 #: q_target and foot targets of the seeded 300-tick run below, written by the code before commands
-#: existed (commit e2cfc32^; np.savez_compressed, read without pickle). Foot targets are compared
+#: existed (commit 925d7f5; np.savez_compressed, read without pickle). Foot targets are compared
 #: bitwise; joint targets to 1e-9 rad: the IK's floating-point kernels differ across CPUs in the
 #: last bits (SHA-256 of the adaptive q_target: 7d20a050... on the machine that first recorded it,
-#: 38edce4e... on an AMD EPYC, where e2cfc32^ and this code give the same bytes).
+#: 38edce4e... on an AMD EPYC, where 925d7f5 and this code give the same bytes).
 NO_COMMAND_REFERENCE = Path(__file__).parent / "data" / "no_command_reference.npz"
 
 
