@@ -278,12 +278,25 @@ def test_config_validation_and_presets():
         ("adaptive_suite_footholds_stairs_fall1m_smooth250k", smooth),
         ("adaptive_suite_footholds_stairs_fall1m_smooth250k_lat1k", sideways),
         ("adaptive_suite_footholds_stairs_fall1m_smooth250k_lat1k_seed1", replace(sideways, seed=1)),
+        ("adaptive_suite_footholds_stairs_fall1m_smooth250k_lat1k_seed2", replace(sideways, seed=2)),
     )
     for folder, recipe in footholds_policies:
         shipped_feet = REPO_ROOT / "policies" / folder
         if (shipped_feet / "policy" / "env.json").is_file():  # each shipped footholds policy is its run
             assert read_run_config(shipped_feet) == recipe
             assert load_policy(shipped_feet).env == recipe.env
+    # The side-step recipe's runs were chosen with --confirm 5: each ships its confirmation's pick.
+    distance_key = _script("select_checkpoint").distance_key
+    for folder, _ in footholds_policies[-3:]:
+        shipped_feet = REPO_ROOT / "policies" / folder
+        if (shipped_feet / "policy" / "source.json").is_file():
+            record = json.loads((shipped_feet / "selection.json").read_text())
+            pick = record["confirmation"]["chosen"]
+            assert len(record["confirmation"]["rows"]) == 5 and pick == min(
+                record["confirmation"]["rows"], key=distance_key
+            )
+            assert record["chosen"]["checkpoint"] == pick["checkpoint"]
+            assert json.loads((shipped_feet / "policy" / "source.json").read_text())["checkpoint_step"] == pick["step"]
     # The deployable preset is the shipped deployable policy's recipe: offsets over the searched gait.
     deployable = load_config("deployable")
     from quadctl.gait import PARAM_NAMES, load_gait
@@ -400,6 +413,96 @@ def test_checkpoint_selection_evaluates_every_checkpoint_and_exports(tiny_run, t
     assert training_command == (copy / "command.txt").read_text().strip()
     assert "select_checkpoint" in selection_command and "--export" in selection_command
     LoadedPolicy(out / "final_model.zip", out / "vec_normalize.pkl")  # loads as a whole policy
+
+
+def test_confirmation_reruns_the_shortlist_on_fresh_validation_trials(tiny_run, tmp_path):
+    import shutil
+
+    copy = tmp_path / "run"
+    shutil.copytree(tiny_run[0], copy)
+    select = _script("select_checkpoint")
+    assert select.main([str(copy), "--trials", "2", "--seconds", "0.5", "--confirm", "2"]) == 0
+    record = json.loads((copy / "selection.json").read_text())
+    confirmation = record["confirmation"]
+    assert record["validation_terrain_seeds"] == [10_000, 10_001]
+    assert confirmation["validation_terrain_seeds"] == [10_002, 10_003]  # the next validation seeds
+    assert confirmation["reset_seed_start"] == select.RESET_SEED_START + 2
+    first = {r["checkpoint"]: r for r in record["rows"]}
+    assert sorted(r["checkpoint"] for r in confirmation["rows"]) == sorted(first)
+    for row in confirmation["rows"]:
+        assert row["trials"] == 2 and row["distance_mean"] != first[row["checkpoint"]]["distance_mean"]
+    assert confirmation["chosen"] == select.choose(confirmation["rows"])
+    assert record["chosen"] == first[confirmation["chosen"]["checkpoint"]]
+
+
+def test_confirmation_decides_on_its_own_trials(tiny_run, tmp_path, monkeypatch):
+    import shutil
+
+    copy = tmp_path / "run"
+    shutil.copytree(tiny_run[0], copy)
+    select = _script("select_checkpoint")
+    calls = []
+
+    def rows(env, sources, seeds, reset_start, seconds, executor, corner=None):
+        # First set: the later checkpoint ahead (no fall); the confirmation: it falls, the other not.
+        calls.append((seeds, reset_start, [s.name for s in sources]))
+        falls = (
+            {"step_0000001024": 1, "step_0000002048": 0}
+            if seeds[0] == 10_000
+            else {"step_0000001024": 0, "step_0000002048": 1}
+        )
+        return [
+            {
+                "trials": 2,
+                "falls": falls[s.name],
+                "left_terrain": 0,
+                "distance_mean": 1.0,
+                "distance_std": 0.0,
+                "distance_min": 1.0,
+            }
+            for s in sources
+        ]
+
+    monkeypatch.setattr(select, "validation_rows", rows)
+    assert select.main([str(copy), "--trials", "2", "--confirm", "2"]) == 0
+    record = json.loads((copy / "selection.json").read_text())
+    assert calls[1][:2] == ([10_002, 10_003], select.RESET_SEED_START + 2)
+    assert calls[1][2] == ["step_0000002048", "step_0000001024"]  # the shortlist in the rule's order
+    assert select.choose(record["rows"])["checkpoint"] == "step_0000002048"
+    assert record["chosen"]["checkpoint"] == record["confirmation"]["chosen"]["checkpoint"] == "step_0000001024"
+    assert select.main([str(copy), "--trials", "2", "--confirm", "1"]) == 0  # a shortlist of one keeps the first pick
+    assert json.loads((copy / "selection.json").read_text())["chosen"]["checkpoint"] == "step_0000002048"
+
+
+def test_validate_policies_ranks_policies_on_the_same_fresh_trials(tiny_run, tmp_path, capsys):
+    import shutil
+
+    from quadctl.parallel import LocalExecutor
+    from quadctl.training.fanout import validation_rows
+
+    run_dir, config, _ = tiny_run
+    early = tmp_path / "early"  # the first checkpoint as an exported policy: its policy/ and the run's config
+    shutil.copytree(run_dir / "checkpoints" / "step_0000001024" / "policy", early / "policy")
+    shutil.copy(run_dir / "config.yaml", early / "config.yaml")
+    validate = _script("validate_policies")
+    out = tmp_path / "validation.json"
+    argv = [str(run_dir), str(early), "--trials", "2", "--seconds", "0.5", "--json", str(out)]
+    assert validate.main(argv) == 0
+    record = json.loads(out.read_text())
+    assert record["validation_terrain_seeds"] == [10_040, 10_041] and record["reset_seed_start"] == 5_040
+    rows = {r["policy"]: r for r in record["rows"]}
+    assert record["ranked"] == sorted(rows, key=lambda p: validate.rank_key(rows[p]))
+    direct = validation_rows(config.env, [early], [10_040, 10_041], 5_040, 0.5, LocalExecutor())
+    assert rows[str(early)]["distance_mean"] == direct[0]["distance_mean"]
+    assert rows[str(early)]["distance_mean"] != rows[str(run_dir)]["distance_mean"]  # two policies, two rows
+    with pytest.raises(ConfigError, match="one per source"):
+        validation_rows([config.env], [early, run_dir], [10_040], 5_040, 0.5, LocalExecutor())
+    capsys.readouterr()
+    assert validate.main([str(run_dir), str(run_dir)]) == 2
+    assert validate.main([str(run_dir), "--seed-start", "0", "--trials", "2"]) == 2
+    first, second = capsys.readouterr().err.splitlines()
+    assert "named twice" in first
+    assert "--seed-start = [0, 1] is invalid; allowed: validation seeds 10000..19999" in second
 
 
 def test_checkpoint_selection_refuses_training_seeds(tiny_run, capsys):

@@ -37,6 +37,14 @@ records beside them; the exported ``command.txt`` holds the training command and
 ``--reuse`` takes the rows of an existing ``RUN/selection.json`` (same seeds and trial length and,
 for a command run or ``--corner``, the same rule) instead of evaluating again.
 
+``--confirm K`` (the distance rule, or ``--corner``'s): the best of many checkpoints on one set of
+trials is partly the luckiest one, since falls in 20 trials are few and noisy. So the K best by the
+rule walk again on ``--trials`` fresh validation terrains (the seeds after the first set's, reset
+seeds after its reset seeds), and the same rule on those trials alone picks among them. The first
+set's rows stay in ``rows``, ``chosen`` is the checkpoint the confirmation picked (its first-set
+row), and ``confirmation`` holds the shortlist's new rows, its seeds and its pick. The confirmation
+always runs again (``--reuse`` reuses the first set only).
+
 Checkpoints written before the pickle-free format have no ``policy/``: ``--trust-pickle`` converts
 their SB3 files (into a temporary directory; the checkpoints stay as they are), which unpickles
 them, i.e. executes any code they hold: only for runs you made yourself.
@@ -47,10 +55,7 @@ from __future__ import annotations
 import json
 import shlex
 import tempfile
-from dataclasses import asdict
 from pathlib import Path
-
-import numpy as np
 
 from quadctl.cli import ArgumentParser, add_workers_argument, command, nonnegative_int, positive_float, positive_int
 from quadctl.command_tracking import (
@@ -66,13 +71,12 @@ from quadctl.envs import make_env
 from quadctl.envs.command_walk import command_terrain
 from quadctl.envs.config import EnvConfig
 from quadctl.errors import CheckpointError
-from quadctl.evaluation import trial_specs
 from quadctl.fileio import copy_atomic, write_json_atomic
 from quadctl.parallel import make_executor
 from quadctl.policy_format import POLICY_DIR, is_policy_dir, read_policy_dir, write_policy_dir
 from quadctl.splits import SPLITS, check_split
 from quadctl.training import command_line, list_checkpoints, load_policy, read_run_config, verify_checkpoint
-from quadctl.training.fanout import validate_checkpoints
+from quadctl.training.fanout import validation_rows
 from quadctl.training.policies import CONFIG_FILE, MODEL_FILE, NORMALIZE_FILE, check_policy_env, export_policy
 
 RUN_RECORDS = (CONFIG_FILE, "command.txt", "versions.json", "timing.json", "learning_curve.csv", "learning_curve.png")
@@ -101,15 +105,27 @@ CORNER_RULE = (
 )
 
 
+def distance_key(r: dict) -> tuple:
+    """The selection rule as a sort key (smallest first): fewest falls, then the largest mean
+    distance, then the later step."""
+    return (r["falls"], -r["distance_mean"], -r["step"])
+
+
+def corner_key(r: dict) -> tuple:
+    """``--corner``'s rule as a sort key: fewest falls in both trial sets, then the largest mean
+    distance at the hard corner of the training randomisation, then the later step."""
+    return (r["falls"] + r["corner"]["falls"], -r["corner"]["distance_mean"], -r["step"])
+
+
 def choose(rows: list[dict]) -> dict:
     """The selection rule: fewest falls, then the largest mean distance, then the later step."""
-    return min(rows, key=lambda r: (r["falls"], -r["distance_mean"], -r["step"]))
+    return min(rows, key=distance_key)
 
 
 def choose_corner(rows: list[dict]) -> dict:
     """``--corner``'s rule: fewest falls in both trial sets, then the largest mean distance at the
     hard corner of the training randomisation, then the later step."""
-    return min(rows, key=lambda r: (r["falls"] + r["corner"]["falls"], -r["corner"]["distance_mean"], -r["step"]))
+    return min(rows, key=corner_key)
 
 
 def choose_tracking(rows: list[dict]) -> dict:
@@ -178,6 +194,19 @@ def tracking_row(env_config: EnvConfig, home: Path, seeds: list[int], seconds: f
     }
 
 
+def print_row(row: dict) -> None:
+    """One line of a checkpoint's distance row."""
+    at_corner = (
+        f"; corner {row['corner']['distance_mean']:6.2f} m, falls {row['corner']['falls']}" if "corner" in row else ""
+    )
+    print(
+        f"{row['checkpoint']}: distance {row['distance_mean']:6.2f} +- {row['distance_std']:5.2f} m, "
+        f"min {row['distance_min']:6.2f}, falls {row['falls']}/{row['trials']}, "
+        f"left the terrain {row['left_terrain']}/{row['trials']}{at_corner}",
+        flush=True,
+    )
+
+
 def policy_home(checkpoint: Path, converted: Path, trust_pickle: bool) -> Path:
     """A directory holding the checkpoint's pickle-free ``policy/``: the checkpoint itself, or (for a
     checkpoint written before the format, with ``trust_pickle``) ``converted/<name>`` holding the
@@ -220,6 +249,14 @@ def main(argv: list[str] | None = None) -> int:
         "(Randomization.hardest) and rank by it (fewest falls in both, then distance at the corner)",
     )
     p.add_argument(
+        "--confirm",
+        type=nonnegative_int,
+        default=0,
+        metavar="K",
+        help="re-run the K best checkpoints by the rule on --trials fresh validation terrains (the next "
+        "seeds) and choose among them by the same rule on those trials alone (0: off)",
+    )
+    p.add_argument(
         "--trust-pickle",
         action="store_true",
         help="convert checkpoints that have no policy/ from their SB3 pickles (executes code from them: "
@@ -239,9 +276,16 @@ def main(argv: list[str] | None = None) -> int:
     tracking = config.env.commands is not None
     if args.corner and (config.env.randomization is None or tracking or config.env.terrain.curriculum is not None):
         p.error("--corner needs a run trained under randomisation, without commands or a curriculum")
+    if args.confirm and tracking:
+        p.error("--confirm applies to the distance rule (and --corner's), not to a command run")
     rule = TRACKING_RULE if tracking else CORNER_RULE if args.corner else DISTANCE_RULE
     seeds = list(range(args.seed_start, args.seed_start + args.trials))
     check_split("select_checkpoint.py", "--seed-start", seeds, "validation")
+    # The confirmation's terrains and reset seeds follow the first set's.
+    confirm_seeds = list(range(seeds[-1] + 1, seeds[-1] + 1 + args.trials)) if args.confirm else []
+    check_split("select_checkpoint.py", "--confirm", confirm_seeds, "validation")
+    executor = None  # started when trials run (a Ray instance only then)
+    corner = config.env.randomization.hardest() if args.corner else None
     ckpts = list_checkpoints(args.run_dir)
     previous = args.run_dir / "selection.json"
     if args.reuse and previous.is_file():
@@ -278,43 +322,11 @@ def main(argv: list[str] | None = None) -> int:
                 flush=True,
             )
     elif todo:
-        # Under a curriculum, every kind at the middle level: the row pools the kinds (falls and
-        # trials summed, the mean distance over all trials, the smallest distance) and keeps each.
-        envs = config.env.validation_envs(args.seconds, tuple(seeds))
-        specs = trial_specs(seeds, len(seeds), RESET_SEED_START)
         executor = make_executor(args.ray, args.workers)
-        per_env = [validate_checkpoints(env, sources, specs, args.seconds, executor) for _, env in envs]
-        if args.corner:  # one env (no curriculum): the same trials at the randomisation's hard corner
-            corner_env = envs[0][1].replace(randomization=config.env.randomization.hardest())
-            corner = validate_checkpoints(corner_env, sources, specs, args.seconds, executor)
-        for i, ckpt in enumerate(todo):
-            if len(envs) == 1:
-                row = asdict(per_env[0][i])
-            else:
-                parts = {label: asdict(rows_k[i]) for (label, _), rows_k in zip(envs, per_env, strict=True)}
-                row = {
-                    "trials": sum(r["trials"] for r in parts.values()),
-                    "falls": sum(r["falls"] for r in parts.values()),
-                    "left_terrain": sum(r["left_terrain"] for r in parts.values()),
-                    "distance_mean": float(np.mean([r["distance_mean"] for r in parts.values()])),
-                    "distance_std": float("nan"),
-                    "distance_min": min(r["distance_min"] for r in parts.values()),
-                    "per_terrain": parts,
-                }
-            if args.corner:
-                row["corner"] = asdict(corner[i])
+        found = validation_rows(config.env, sources, seeds, RESET_SEED_START, args.seconds, executor, corner)
+        for ckpt, row in zip(todo, found, strict=True):
             rows.append({"checkpoint": ckpt.name, "step": steps[ckpt], **row})
-            at_corner = (
-                f"; corner {row['corner']['distance_mean']:6.2f} m, falls {row['corner']['falls']}"
-                if args.corner
-                else ""
-            )
-            print(
-                f"{ckpt.name}: distance {row['distance_mean']:6.2f} +- {row['distance_std']:5.2f} m, "
-                f"min {row['distance_min']:6.2f}, falls {row['falls']}/{row['trials']}, "
-                f"left the terrain {row['left_terrain']}/{row['trials']}{at_corner}",
-                flush=True,
-            )
+            print_row(rows[-1])
     if not rows:
         raise CheckpointError(
             args.run_dir / "checkpoints", f"no complete checkpoint at or after step {args.min_step} to select from"
@@ -329,6 +341,39 @@ def main(argv: list[str] | None = None) -> int:
         "chosen": best,
         "rows": rows,
     }
+    if args.confirm:
+        # The best of many checkpoints on one set of trials is partly the luckiest (its falls in
+        # 20 trials per kind are few and noisy): the shortlist walks fresh trials, which decide.
+        key = corner_key if args.corner else distance_key
+        shortlist = sorted(rows, key=key)[: args.confirm]
+        homes = [
+            policy_home(args.run_dir / "checkpoints" / r["checkpoint"], converted, args.trust_pickle) for r in shortlist
+        ]
+        print(
+            f"confirmation: the {len(shortlist)} best on validation seeds {confirm_seeds[0]}-{confirm_seeds[-1]}",
+            flush=True,
+        )
+        if executor is None:
+            executor = make_executor(args.ray, args.workers)
+        again = validation_rows(
+            config.env, homes, confirm_seeds, RESET_SEED_START + args.trials, args.seconds, executor, corner
+        )
+        confirmed = []
+        for first, row in zip(shortlist, again, strict=True):
+            confirmed.append({"checkpoint": first["checkpoint"], "step": first["step"], **row})
+            print_row(confirmed[-1])
+        pick = min(confirmed, key=key)
+        best = next(r for r in rows if r["checkpoint"] == pick["checkpoint"])
+        record["chosen"] = best
+        record["confirmation"] = {
+            "rule": f"the {args.confirm} best by the rule, re-run on {args.trials} fresh validation terrains: "
+            "the best of them by the same rule on those trials alone",
+            "checkpoints": args.confirm,
+            "validation_terrain_seeds": confirm_seeds,
+            "reset_seed_start": RESET_SEED_START + args.trials,
+            "chosen": pick,
+            "rows": confirmed,
+        }
     write_json_atomic(args.run_dir / "selection.json", record)
     if tracking:
         figure = (
@@ -346,6 +391,9 @@ def main(argv: list[str] | None = None) -> int:
         left = best.get("left_terrain", sum(r["left_terrain"] for r in best.get("per_terrain", {}).values()))
         figure += f", left the terrain {left}/{best['trials']} (not counted by the rule)"
     print(f"chosen: {best['checkpoint']} ({figure})")
+    if args.confirm:
+        again = f"falls {pick['falls']}/{pick['trials']}, distance {pick['distance_mean']:.2f} m"
+        print(f"  on the confirmation's trials: {again}")
     if args.export is not None:
         out = args.export
         src = args.run_dir / "checkpoints" / best["checkpoint"]

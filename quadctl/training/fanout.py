@@ -1,6 +1,6 @@
 """Independent training and evaluation jobs, fanned out over an :mod:`quadctl.parallel` executor:
 training seeds (:func:`train_seeds`), evaluation rows (:func:`evaluate_rows`) and checkpoint
-validation (:func:`validate_checkpoints`).
+validation (:func:`validate_checkpoints`, :func:`validation_rows`).
 
 Every job carries its data: the configuration as a dictionary, a policy as the bytes of its
 safe-format files (:mod:`quadctl.policy_format`: a worker verifies them and unpickles nothing);
@@ -12,12 +12,17 @@ instance, or on a Ray cluster whose workers do not share this machine's disk.
 from __future__ import annotations
 
 import tempfile
+from collections.abc import Sequence
 from dataclasses import asdict
 from pathlib import Path
 from typing import NamedTuple
 
+import numpy as np
+
 from quadctl.envs.config import EnvConfig
-from quadctl.evaluation import RowSummary, TrialResult, TrialSpec, evaluate_row
+from quadctl.envs.randomization import Randomization
+from quadctl.errors import ConfigError
+from quadctl.evaluation import RowSummary, TrialResult, TrialSpec, evaluate_row, trial_specs
 from quadctl.parallel import Executor, LocalExecutor, pack_directory, unpack_directory, write_files
 from quadctl.policy_format import MANIFEST_FILE, POLICY_DIR, PolicyData, read_verified
 from quadctl.policy_format.actor import load_torch_policy
@@ -124,3 +129,58 @@ def validate_checkpoints(
         for c in checkpoints
     ]
     return [row for row, _ in evaluate_rows(jobs, executor)]
+
+
+def validation_rows(
+    env_config: EnvConfig | Sequence[EnvConfig],
+    sources: list[Path],
+    seeds: list[int],
+    reset_seed_start: int,
+    seconds: float,
+    executor: Executor,
+    corner: Randomization | None = None,
+) -> list[dict]:
+    """The validation row (a dictionary) of each directory holding a safe-format ``policy/``, in
+    order: one trial per seed of ``seeds`` (reset seeds from ``reset_seed_start``), ``seconds``
+    each, in ``env_config`` (``EnvConfig.validation_envs``; one for all sources, or one each).
+    Under a curriculum the trials run on each of its kinds at the middle level, and the row pools
+    them (falls, trials and terrain exits summed, the mean distance over the kinds, the smallest
+    distance) and keeps each kind's row under ``per_terrain``. With ``corner`` (one environment, no
+    curriculum), the same trials also run under that randomisation (the row's ``"corner"``). Every
+    source's rows go to ``executor`` in one batch."""
+    configs = [env_config] * len(sources) if isinstance(env_config, EnvConfig) else list(env_config)
+    if len(configs) != len(sources):
+        wanted = f"one per source ({len(sources)})"
+        raise ConfigError("validation_rows", "env_config", f"{len(configs)} configurations", wanted)
+    specs = trial_specs(seeds, len(seeds), reset_seed_start)
+    jobs, labels = [], []  # labels[k]: (source index, kind label or "corner") of jobs[k]
+    for i, (config, source) in enumerate(zip(configs, sources, strict=True)):
+        envs = config.validation_envs(seconds, tuple(seeds))
+        if corner is not None:
+            envs = [*envs, ("corner", envs[0][1].replace(randomization=corner))]
+        files = policy_files(source / POLICY_DIR)
+        for label, env in envs:
+            jobs.append(RowJob(env.to_dict(), files, list(specs), seconds, source.name, "validation"))
+            labels.append((i, label))
+    parts: list[dict[str, dict]] = [{} for _ in sources]
+    for (i, label), (row, _) in zip(labels, evaluate_rows(jobs, executor), strict=True):
+        parts[i][label] = asdict(row)
+    rows = []
+    for kinds in parts:
+        at_corner = kinds.pop("corner", None)
+        if len(kinds) == 1:
+            (row,) = kinds.values()
+        else:
+            row = {
+                "trials": sum(r["trials"] for r in kinds.values()),
+                "falls": sum(r["falls"] for r in kinds.values()),
+                "left_terrain": sum(r["left_terrain"] for r in kinds.values()),
+                "distance_mean": float(np.mean([r["distance_mean"] for r in kinds.values()])),
+                "distance_std": float("nan"),
+                "distance_min": min(r["distance_min"] for r in kinds.values()),
+                "per_terrain": kinds,
+            }
+        if at_corner is not None:
+            row["corner"] = at_corner
+        rows.append(row)
+    return rows
