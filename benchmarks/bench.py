@@ -43,6 +43,8 @@ Training throughput (section ``training``), side by side in one run:
     batched_vs_raw_ratio      batched_sim_s_per_wall_s / batched_raw_sim_s_per_wall_s
     batched_vs_raw_ratio_uniform, batched_vs_raw_ratio_zero  the same under uniform random actions
                               (the IK's worst case: many bounded QPs) and zero actions (the trot)
+    batched_controller_share  share of the batched env's wall time (PPO's initial actions) in its
+                              controller: gaits and IK in one thread while the physics threads wait
 
 The suite's training environment (section ``suite``; ``--suite-config``, default the footholds
 policy's recipe ``training/experiments/curriculum_perceptive_z_fall_footholds.yaml``: height scan,
@@ -196,8 +198,10 @@ def env_speed(steps: int, seed: int) -> tuple[float, float, float, float, float]
 
 def batched_vs_raw(
     n_envs: int, actions: str, steps: int = 100, seed: int = 0, config: EnvConfig | None = None
-) -> tuple[float, float]:
-    """(batched env, raw mj_step replay on one core) in simulated seconds per wall second.
+) -> tuple[float, float, float]:
+    """(batched env, raw mj_step replay on one core) in simulated seconds per wall second, and the
+    share of the batched env's wall time spent in its controller (the gaits and the IK, in the
+    calling thread while the physics threads wait).
 
     ``n_envs`` environments of ``config`` (default: the rough training world, 60 s episodes) step
     ``steps`` policy steps (after 20 not timed) under ``actions``: ``"ppo"`` (N(0, 0.61) clipped:
@@ -231,11 +235,22 @@ def batched_vs_raw(
         d.qpos[:], d.qvel[:], d.act[:], d.time = sim.data.qpos, sim.data.qvel, sim.data.act, sim.data.time
         start.append(d)
     ctrls = np.empty((steps, n_envs, venv.sims[0].data.ctrl.size))
+    in_controller = [0.0]
+    controller_step = venv.controller.step
+
+    def timed_step(*args, **kwargs):
+        t0 = time.perf_counter()
+        out = controller_step(*args, **kwargs)
+        in_controller[0] += time.perf_counter() - t0
+        return out
+
+    venv.controller.step = timed_step
     t = time.perf_counter()
     for k, a in enumerate(acts[20:]):
         venv.step(a)
         ctrls[k] = [sim.data.ctrl for sim in venv.sims]
-    batched = steps * n_envs * venv.dt_policy / (time.perf_counter() - t)
+    wall = time.perf_counter() - t
+    batched = steps * n_envs * venv.dt_policy / wall
     substeps = venv.sims[0].substeps
     models = [sim.model for sim in venv.sims]
     venv.close()
@@ -245,7 +260,7 @@ def batched_vs_raw(
             d.ctrl[:] = ctrls[k, i]
             mujoco.mj_step(m, d, nstep=substeps)
     raw = steps * n_envs * substeps * float(models[0].opt.timestep) / (time.perf_counter() - t)
-    return batched, raw
+    return batched, raw, in_controller[0] / wall
 
 
 def ppo_speed(preset: str, steps: int, **overrides) -> float:
@@ -361,8 +376,7 @@ def main(argv: list[str] | None = None) -> int:
             batched = ppo_speed("adaptive_batched", args.ppo_steps * 2)
             ratios = {}
             for actions in ("ppo", "uniform", "zero"):
-                b, raw_b = batched_vs_raw(128, actions, seed=r)
-                ratios[actions] = (b, raw_b)
+                ratios[actions] = batched_vs_raw(128, actions, seed=r)
             record(
                 ppo_steps_per_s_dummy=dummy,
                 ppo_steps_per_s_subproc=subproc,
@@ -373,9 +387,10 @@ def main(argv: list[str] | None = None) -> int:
                 batched_vs_raw_ratio=ratios["ppo"][0] / ratios["ppo"][1],
                 batched_vs_raw_ratio_uniform=ratios["uniform"][0] / ratios["uniform"][1],
                 batched_vs_raw_ratio_zero=ratios["zero"][0] / ratios["zero"][1],
+                batched_controller_share=ratios["ppo"][2],
             )
         if "suite" in sections:
-            b, raw_b = batched_vs_raw(128, "ppo", seed=r, config=suite_env)
+            b, raw_b, _ = batched_vs_raw(128, "ppo", seed=r, config=suite_env)
             record(
                 suite_batched_sim_s_per_wall_s=b,
                 suite_batched_raw_sim_s_per_wall_s=raw_b,
