@@ -177,6 +177,18 @@ def path_or_none(text: str) -> Path | None:
     return p
 
 
+def add_ray_argument(p: argparse.ArgumentParser, jobs: str = "the jobs") -> None:
+    """``--ray [ADDRESS]``: run ``jobs`` as Ray tasks, on a local instance (no ADDRESS: the value
+    ``"local"``) or on the cluster at ADDRESS; for :func:`quadctl.parallel.make_executor`."""
+    p.add_argument(
+        "--ray",
+        nargs="?",
+        const="local",
+        metavar="ADDRESS",
+        help=f"run {jobs} as Ray tasks: on a local instance, or on the cluster at ADDRESS",
+    )
+
+
 def add_workers_argument(p: argparse.ArgumentParser, jobs: str = "the jobs") -> None:
     """``--workers N``: run ``jobs`` on N processes of this machine
     (:class:`quadctl.parallel.ProcessExecutor`); 1, the default, runs them in this process. For

@@ -40,6 +40,7 @@ from pathlib import Path
 
 from quadctl.cli import (
     ArgumentParser,
+    add_ray_argument,
     add_workers_argument,
     command,
     nonnegative_int,
@@ -142,9 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--json", type=Path, default=Path("runs/evaluation.json"), help="where to write the rows")
     p.add_argument("--plot", type=Path, default=Path("runs/evaluation_xt.png"), help="x(t) plot of every trial")
     p.add_argument("--video", type=Path, help="MP4 of the first rough trial of the adaptive policy")
-    p.add_argument(
-        "--ray", nargs="?", const="local", metavar="ADDRESS", help="run the rows as Ray tasks (local or at ADDRESS)"
-    )
+    add_ray_argument(p, "the rows")
     p.add_argument(
         "--bag",
         type=Path,

@@ -32,6 +32,7 @@ from pathlib import Path
 
 from quadctl.cli import (
     ArgumentParser,
+    add_ray_argument,
     add_workers_argument,
     command,
     nonnegative_int,
@@ -110,9 +111,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--json", type=Path, default=Path("runs/perturbations.json"), help="where to write the rows")
     p.add_argument("--table", type=Path, default=Path("runs/perturbations.md"), help="where to write the table")
-    p.add_argument(
-        "--ray", nargs="?", const="local", metavar="ADDRESS", help="run the rows as Ray tasks (local or at ADDRESS)"
-    )
+    add_ray_argument(p, "the rows")
     add_workers_argument(p, "the rows")
     args = p.parse_args(argv)  # --trials and --seconds: positive_int and positive_float check them
     seeds = list(range(args.terrain_seed_start, args.terrain_seed_start + args.trials))

@@ -20,7 +20,15 @@ import argparse
 import sys
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, add_workers_argument, command, path_or_none, positive_float, positive_int
+from quadctl.cli import (
+    ArgumentParser,
+    add_ray_argument,
+    add_workers_argument,
+    command,
+    path_or_none,
+    positive_float,
+    positive_int,
+)
 from quadctl.errors import UsageError
 from quadctl.footholds import Footholds
 from quadctl.gait import GaitParams, load_gait
@@ -150,7 +158,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--trials", type=positive_int, default=20, help="trials per row")
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per trial")
-    p.add_argument("--ray", nargs="?", const="local", metavar="ADDRESS", help="run the rows as Ray tasks")
+    add_ray_argument(p, "the rows")
     add_workers_argument(p, "the rows")
     add_arguments(p)
     return run(p.parse_args(argv))

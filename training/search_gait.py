@@ -29,7 +29,7 @@ import sys
 import time
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, add_workers_argument, command, nonnegative_int
+from quadctl.cli import ArgumentParser, add_ray_argument, add_workers_argument, command, nonnegative_int
 from quadctl.envs.config import EnvConfig
 from quadctl.fileio import write_json_atomic
 from quadctl.footholds import Footholds
@@ -71,9 +71,7 @@ def main(argv: list[str] | None = None) -> int:
         help="directory of the search records (default runs/gait_search, or runs/gait_search/<robot>)",
     )
     p.add_argument("--seed", type=nonnegative_int, default=0, help="seed of the search's sampling")
-    p.add_argument(
-        "--ray", nargs="?", const="local", metavar="ADDRESS", help="run the rows as Ray tasks (local or at ADDRESS)"
-    )
+    add_ray_argument(p, "the rows")
     p.add_argument(
         "--footholds",
         action="store_true",

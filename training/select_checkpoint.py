@@ -57,7 +57,15 @@ import shlex
 import tempfile
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, add_workers_argument, command, nonnegative_int, positive_float, positive_int
+from quadctl.cli import (
+    ArgumentParser,
+    add_ray_argument,
+    add_workers_argument,
+    command,
+    nonnegative_int,
+    positive_float,
+    positive_int,
+)
 from quadctl.command_tracking import (
     STAND_SECONDS,
     TARGET_STAND_DISPLACEMENT,
@@ -262,13 +270,7 @@ def main(argv: list[str] | None = None) -> int:
         help="convert checkpoints that have no policy/ from their SB3 pickles (executes code from them: "
         "only for runs you made)",
     )
-    p.add_argument(
-        "--ray",
-        nargs="?",
-        const="local",
-        metavar="ADDRESS",
-        help="evaluate the checkpoints as Ray tasks: a local instance, or the cluster at ADDRESS",
-    )
+    add_ray_argument(p, "the checkpoints' trials")
     add_workers_argument(p, "the checkpoints' trials")
     args = p.parse_args(argv)
 

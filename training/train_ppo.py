@@ -28,7 +28,7 @@ import sys
 import time
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, command, positive_int
+from quadctl.cli import ArgumentParser, add_ray_argument, command, positive_int
 from quadctl.envs.config import ACTION_MODES, OBSERVATIONS
 from quadctl.errors import UsageError
 from quadctl.parallel import make_executor
@@ -59,13 +59,7 @@ def parse_args(argv: list[str] | None = None):
     p.add_argument(
         "--seeds", type=positive_int, metavar="K", help="train K seeds (seed, seed + 1, ...) as separate runs"
     )
-    p.add_argument(
-        "--ray",
-        nargs="?",
-        const="local",
-        metavar="ADDRESS",
-        help="with --seeds: train them as Ray tasks on a local instance, or on the cluster at ADDRESS",
-    )
+    add_ray_argument(p, "the seeds of --seeds")
     p.add_argument("--threads", type=positive_int, help="override the CPU threads of each run")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = p.parse_args(argv)

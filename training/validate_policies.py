@@ -21,7 +21,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, add_workers_argument, command, nonnegative_int, positive_float, positive_int
+from quadctl.cli import (
+    ArgumentParser,
+    add_ray_argument,
+    add_workers_argument,
+    command,
+    nonnegative_int,
+    positive_float,
+    positive_int,
+)
 from quadctl.fileio import write_json_atomic
 from quadctl.parallel import make_executor
 from quadctl.policy_format import POLICY_DIR, read_policy_dir
@@ -49,13 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed-start", type=nonnegative_int, default=SEED_START, help="first validation terrain seed")
     p.add_argument("--reset-seed-start", type=nonnegative_int, default=RESET_SEED_START, help="first reset seed")
     p.add_argument("--json", type=Path, help="where to write the rows")
-    p.add_argument(
-        "--ray",
-        nargs="?",
-        const="local",
-        metavar="ADDRESS",
-        help="run the trials as Ray tasks: a local instance, or the cluster at ADDRESS",
-    )
+    add_ray_argument(p, "the policies' trials")
     add_workers_argument(p, "the policies' trials")
     args = p.parse_args(argv)
     seeds = list(range(args.seed_start, args.seed_start + args.trials))
