@@ -1,6 +1,6 @@
 """Independent training and evaluation jobs, fanned out over an :mod:`quadctl.parallel` executor:
 training seeds (:func:`train_seeds`), evaluation rows (:func:`evaluate_rows`) and checkpoint
-validation (:func:`validate_checkpoints`, :func:`validation_rows`).
+validation (:func:`validation_rows`).
 
 Every job carries its data: the configuration as a dictionary, a policy as the bytes of its
 safe-format files (:mod:`quadctl.policy_format`: a worker verifies them and unpickles nothing);
@@ -114,21 +114,6 @@ def evaluate_rows(jobs: list[RowJob], executor: Executor) -> list[tuple[RowSumma
     for row, trials in executor.map(run_row_job, jobs):
         out.append((RowSummary(**row), [TrialResult(**t) for t in trials]))
     return out
-
-
-def validate_checkpoints(
-    env: EnvConfig,
-    checkpoints: list[Path],
-    specs: list[TrialSpec],
-    seconds: float,
-    executor: Executor,
-) -> list[RowSummary]:
-    """The validation row of each checkpoint directory, from its safe-format ``policy/``."""
-    jobs = [
-        RowJob(env.to_dict(), policy_files(c / POLICY_DIR), list(specs), seconds, c.name, "validation")
-        for c in checkpoints
-    ]
-    return [row for row, _ in evaluate_rows(jobs, executor)]
 
 
 def validation_rows(
