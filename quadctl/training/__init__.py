@@ -9,6 +9,7 @@ module                          what it holds
 ``quadctl.training.callbacks``  the run's SB3 callback (curve, validation, checkpoints)
 ``quadctl.training.records``    run records: versions, command line, curve, session log
 ``quadctl.training.loop``       :func:`train`, the training VecEnv
+``quadctl.training.distill``    DAgger: per-kind teachers distilled into one student
 =============================== ==========================================================
 
 ``training/*.py`` are the command-line tools that wire these together.

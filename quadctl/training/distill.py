@@ -1,0 +1,404 @@
+"""One student policy from several teachers, each the best on one terrain kind (DAgger).
+
+No trained policy meets the terrain suite's middle level on every kind, but every kind is met by
+one of them. Distillation asks whether one network can hold what each teacher does on its own
+kind: the student sees the same observation (height scan included) and must tell the kinds apart
+by what it sees; nothing tells it the kind.
+
+The loop (Ross et al. 2011, "A reduction of imitation learning ... to no-regret online learning";
+the teacher-student schemes of legged locomotion distil the same way):
+
+1. ``n_envs`` environments of the training curriculum (:class:`BatchedWalkVecEnv`) are stepped for
+   ``steps_per_iteration`` policy steps. Each observation is labelled with the deterministic action
+   of the teacher of the kind its environment walks on. In the first ``teacher_iterations`` the
+   teachers drive; in every later one the student drives, so the data covers the states the
+   student itself reaches.
+2. The student (an MLP of the actor's layout, :class:`~quadctl.policy_format.actor.Actor`) is fitted
+   to all labels collected so far (mean squared error on the action): ``gradient_steps`` Adam
+   steps per iteration on batches drawn uniformly from them, continuing from its last weights.
+   Its observation normalisation is the mean and variance of iteration 0's observations, fixed
+   from then on.
+3. Every iteration's student is written as a policy directory (pickle-free), so the usual tools
+   (``training/validate_policies.py``, the suite) can rank and evaluate it.
+
+Rewards are not used: the environment's reward weights do not change an observation or an action,
+which is why teachers trained with other rewards (or curriculum weights) can teach in one
+environment; everything else that shapes the observation or the action must be the same
+(:func:`check_teacher_env`).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from quadctl.envs.batched import BatchedWalkVecEnv
+from quadctl.envs.config import EnvConfig
+from quadctl.envs.curriculum import mean_levels
+from quadctl.errors import ConfigError, reject_unknown_fields
+from quadctl.policy_format import Normalization, PolicyData, write_policy_dir
+from quadctl.policy_format.actor import Actor, TorchPolicy
+from quadctl.policy_format.network import NetworkLayout
+from quadctl.policy_format.sb3 import source_versions
+from quadctl.validation import (
+    read_yaml_file,
+    require_float,
+    require_int,
+    require_int_tuple,
+    require_mapping,
+    require_str,
+)
+
+#: EnvConfig fields that may differ between a teacher's environment and the student's: they change
+#: rewards and which terrain an episode draws, never an observation or an action.
+TEACHER_FREE_FIELDS: tuple[str, ...] = ("reward", "reward_weights", "reward_weights_by_kind", "terrain")
+
+
+@dataclass(frozen=True)
+class DistillConfig:
+    """DAgger settings.
+
+    Attributes:
+        iterations: DAgger iterations.
+        teacher_iterations: the first iterations, driven by the teachers (1 .. iterations).
+        steps_per_iteration: policy steps per environment per iteration.
+        n_envs: environments stepped together.
+        threads: physics threads (None: every CPU).
+        net_arch: the student's hidden layer widths (tanh, as the PPO actors).
+        gradient_steps: Adam steps per iteration (a fixed number, so an iteration's cost does not
+            grow with the data).
+        batch_size: samples per gradient step.
+        learning_rate: Adam's step size.
+        clip_obs: bound of the normalised observation (VecNormalize's default 10).
+        seed: seed of the student's initial weights and batches; the environments' first episodes
+            draw from seeds ``seed * n_envs .. seed * n_envs + n_envs - 1``.
+    """
+
+    iterations: int = 10
+    teacher_iterations: int = 1
+    steps_per_iteration: int = 250
+    n_envs: int = 128
+    threads: int | None = None
+    net_arch: tuple[int, ...] = (256, 256)
+    gradient_steps: int = 300
+    batch_size: int = 4096
+    learning_rate: float = 1e-3
+    clip_obs: float = 10.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        owner, set_ = "DistillConfig", object.__setattr__
+        for name in ("iterations", "steps_per_iteration", "n_envs", "gradient_steps", "batch_size"):
+            set_(self, name, require_int(owner, name, getattr(self, name), 1))
+        set_(
+            self,
+            "teacher_iterations",
+            require_int(owner, "teacher_iterations", self.teacher_iterations, 1, self.iterations),
+        )
+        if self.threads is not None:
+            set_(self, "threads", require_int(owner, "threads", self.threads, 1, 256))
+        set_(self, "net_arch", require_int_tuple(owner, "net_arch", self.net_arch, low=1))
+        set_(self, "learning_rate", require_float(owner, "learning_rate", self.learning_rate, 0, 1, low_open=True))
+        set_(self, "clip_obs", require_float(owner, "clip_obs", self.clip_obs, 0, low_open=True))
+        set_(self, "seed", require_int(owner, "seed", self.seed, 0, 2**31 - 1))
+
+    @classmethod
+    def from_dict(cls, data: Any) -> DistillConfig:
+        """Build from a (YAML) mapping; unknown keys raise :class:`ConfigError`."""
+        if not isinstance(data, dict):
+            raise ConfigError("DistillConfig", "(top level)", data, "a mapping of DistillConfig fields")
+        reject_unknown_fields("DistillConfig", (f.name for f in fields(cls)), data)
+        return cls(**data)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain types (the run's ``distill.json``)."""
+        return {f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v) for f in fields(self)}
+
+
+@dataclass(frozen=True)
+class DistillFile:
+    """A distillation experiment file: ``env`` (the student's EnvConfig), ``teachers`` (kind ->
+    policy directory, or ``{from: <validate_policies.py JSON>}`` to pick them by
+    :func:`teachers_from_validation`), ``distill`` (:class:`DistillConfig` fields)."""
+
+    env: EnvConfig
+    teachers: dict[str, str]
+    config: DistillConfig
+
+    @classmethod
+    def read(cls, path: Path) -> DistillFile:
+        """Read and check the file (relative ``from`` paths are taken from the working directory).
+
+        Raises:
+            ConfigFileError: not a YAML mapping. ConfigError: unknown keys, a bad field, a
+                ``from`` record that does not cover every curriculum kind.
+        """
+        data = read_yaml_file(path, "a YAML mapping with env, teachers and distill")
+        reject_unknown_fields("distill file", ("env", "teachers", "distill"), data)
+        for key in ("env", "teachers"):
+            if key not in data:
+                raise ConfigError("distill file", key, None, "a mapping (required)")
+        env = EnvConfig.from_dict(data["env"])
+        if env.terrain.curriculum is None:
+            raise ConfigError(
+                "distill file", "env.terrain.curriculum", None, "a curriculum (its kinds pick the teachers)"
+            )
+        kinds = tuple(env.terrain.curriculum.kinds)
+        spec = require_mapping("distill file", "teachers", data["teachers"])
+        if set(spec) == {"from"}:
+            record = read_json_file(Path(spec["from"]))
+            teachers = teachers_from_validation(record, kinds)
+        else:
+            reject_unknown_fields("distill file: teachers", kinds, spec)
+            teachers = {
+                k: require_str("distill file", f"teachers.{k}", v, "a policy directory") for k, v in spec.items()
+            }
+        return cls(env, teachers, DistillConfig.from_dict(data.get("distill", {})))
+
+
+def read_json_file(path: Path) -> Any:
+    """A JSON file's content (:class:`ConfigError` naming the file if it is missing or not JSON)."""
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError) as exc:
+        raise ConfigError(
+            "distill file", "teachers.from", str(path), f"a readable validate_policies.py JSON ({exc})"
+        ) from exc
+
+
+def check_teacher_env(kind: str, teacher: EnvConfig, student: EnvConfig) -> None:
+    """Refuse a teacher whose environment observes or acts differently from the student's.
+
+    Raises:
+        ConfigError: naming the kind and every differing field (only
+            :data:`TEACHER_FREE_FIELDS` may differ).
+    """
+    a, b = teacher.to_dict(), student.to_dict()
+    differ = sorted(k for k in set(a) | set(b) if k not in TEACHER_FREE_FIELDS and a.get(k) != b.get(k))
+    if differ:
+        raise ConfigError(
+            "distill",
+            f"teacher of {kind!r}",
+            ", ".join(f"{k}={a.get(k)!r}" for k in differ),
+            f"the student's environment in every field but {', '.join(TEACHER_FREE_FIELDS)} "
+            f"(student: {', '.join(f'{k}={b.get(k)!r}' for k in differ)})",
+        )
+
+
+def teachers_from_validation(record: Mapping[str, Any], kinds: tuple[str, ...]) -> dict[str, str]:
+    """Per kind, the policy of a ``validate_policies.py`` record that is first by its rule on that
+    kind's trials alone: fewest falls, then the largest mean distance (ties: the record's order).
+
+    Raises:
+        ConfigError: a kind that no row of the record has trials of.
+    """
+    out: dict[str, str] = {}
+    for kind in kinds:
+        best: tuple | None = None
+        for row in record["rows"]:
+            for label, r in row.get("per_terrain", {}).items():
+                if label.split()[1] != kind:
+                    continue
+                key = (r["falls"], -r["distance_mean"])
+                if best is None or key < best[0]:
+                    best = (key, row["policy"])
+        if best is None:
+            raise ConfigError("distill", "teachers", kind, "a validation record with trials of every curriculum kind")
+        out[kind] = best[1]
+    return out
+
+
+def _student_data(
+    actor: Actor, norm: Normalization, env: EnvConfig, source: dict[str, Any], action_dim: int
+) -> PolicyData:
+    layout = NetworkLayout(
+        observation_dim=env.observation_dim,
+        action_dim=action_dim,
+        net_arch=tuple(m.out_features for m in actor.policy_net if isinstance(m, torch.nn.Linear)),
+        activation="tanh",
+        action_low=(-1.0,) * action_dim,
+        action_high=(1.0,) * action_dim,
+    )
+    weights = {}
+    for name, value in actor.state_dict().items():
+        key = f"mlp_extractor.{name}" if name.startswith("policy_net.") else name
+        weights[key] = value.detach().numpy().astype(np.float32).copy()
+    return PolicyData(layout, norm, env, weights, source)
+
+
+@dataclass
+class Labels:
+    """The aggregated data: raw observations, the teachers' actions, each sample's kind index."""
+
+    obs: list[np.ndarray] = field(default_factory=list)
+    actions: list[np.ndarray] = field(default_factory=list)
+    kinds: list[np.ndarray] = field(default_factory=list)
+
+    def add(self, obs: np.ndarray, actions: np.ndarray, kinds: np.ndarray) -> None:
+        self.obs.append(obs.copy())
+        self.actions.append(actions.astype(np.float32))
+        self.kinds.append(kinds.copy())
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return np.concatenate(self.obs), np.concatenate(self.actions), np.concatenate(self.kinds)
+
+
+def label(
+    teachers: Mapping[str, TorchPolicy], kinds: tuple[str, ...], kind_ids: np.ndarray, obs: np.ndarray
+) -> np.ndarray:
+    """(N, action_dim) the action of each row's teacher (``kinds[kind_ids[i]]``) on ``obs[i]``."""
+    out = np.empty((obs.shape[0], next(iter(teachers.values())).action_dim), dtype=np.float32)
+    for k, kind in enumerate(kinds):
+        rows = np.flatnonzero(kind_ids == k)
+        if rows.size:
+            out[rows] = teachers[kind].batch(obs[rows])
+    return out
+
+
+def fit(
+    actor: Actor,
+    optimizer: torch.optim.Optimizer,
+    x: torch.Tensor,
+    y: torch.Tensor,
+    steps: int,
+    batch_size: int,
+    generator: torch.Generator,
+) -> float:
+    """``steps`` mean-squared-error Adam steps on batches of (normalised observation, action)
+    drawn uniformly with replacement; returns the mean loss of the last tenth of them."""
+    actor.train()
+    losses = []
+    for _ in range(steps):
+        idx = torch.randint(x.shape[0], (batch_size,), generator=generator)
+        loss = torch.mean((actor(x[idx]) - y[idx]) ** 2)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        losses.append(float(loss.detach()))
+    actor.eval()
+    return float(np.mean(losses[-max(1, steps // 10) :]))
+
+
+def distill(
+    env_config: EnvConfig,
+    teachers: Mapping[str, TorchPolicy],
+    config: DistillConfig,
+    out_dir: Path,
+    source: Mapping[str, Any] | None = None,
+    log: Callable[[dict[str, Any]], None] | None = None,
+) -> list[dict[str, Any]]:
+    """Run DAgger; write ``out_dir/iterations/iter_<k>/policy/`` for every iteration.
+
+    Args:
+        env_config: the student's environment: a terrain curriculum whose kinds all have a teacher.
+        teachers: kind -> teacher (their environments checked by :func:`check_teacher_env`).
+        config: the settings.
+        out_dir: where the iterations go.
+        source: provenance stored in every student's ``source.json`` (teachers, command).
+        log: called with every iteration's row.
+
+    Returns:
+        One row per iteration: samples, who drove, the student's error against the teachers on
+        the new data before fitting it (per kind), the fit's loss, episodes ended and falls in the
+        rollout, the curriculum's mean level per kind, simulated and wall-clock seconds.
+
+    Raises:
+        ConfigError: no curriculum, a curriculum kind without a teacher, a teacher whose
+            environment differs.
+    """
+    curriculum = env_config.terrain.curriculum
+    if curriculum is None:
+        raise ConfigError("distill", "env.terrain.curriculum", None, "a curriculum (its kinds pick the teachers)")
+    kinds = tuple(curriculum.kinds)
+    missing = [k for k in kinds if k not in teachers]
+    if missing:
+        raise ConfigError("distill", "teachers", sorted(teachers), f"a teacher for every curriculum kind {list(kinds)}")
+    for kind in kinds:
+        check_teacher_env(kind, teachers[kind].data.env, env_config)
+    torch.manual_seed(config.seed)
+    generator = torch.Generator().manual_seed(config.seed)
+    action_dim = env_config.action_dim
+    layout = NetworkLayout(
+        env_config.observation_dim, action_dim, config.net_arch, "tanh", (-1.0,) * action_dim, (1.0,) * action_dim
+    )
+    actor = Actor(layout)
+    actor.eval()
+    optimizer = torch.optim.Adam(actor.parameters(), lr=config.learning_rate)
+    env = BatchedWalkVecEnv(env_config, config.n_envs, config.threads)
+    # Member i's first episode from seed * n_envs + i: seeds do not share members' episodes (SB3's
+    # seed + i would give seed 1 the episodes of seed 0's members 1 .. N-1).
+    env.seed(config.seed * config.n_envs)
+    obs = env.reset()
+    labels = Labels()
+    norm: Normalization | None = None
+    student: TorchPolicy | None = None
+    rows: list[dict[str, Any]] = []
+    kind_index = {k: i for i, k in enumerate(kinds)}
+    sim_seconds = 0.0
+    try:
+        for it in range(config.iterations):
+            t0 = time.perf_counter()
+            new = Labels()
+            ended = falls = 0
+            driver = "teachers" if it < config.teacher_iterations or student is None else "student"
+            for _ in range(config.steps_per_iteration):
+                kind_ids = np.array([kind_index[t.spec.kind] for t in env.terrains])
+                teacher_actions = label(teachers, kinds, kind_ids, obs)
+                new.add(obs, teacher_actions, kind_ids)
+                actions = teacher_actions if driver == "teachers" else student.batch(obs)
+                obs, _, dones, infos = env.step(actions)
+                for i in np.flatnonzero(dones).tolist():
+                    ended += 1
+                    falls += int(not infos[i]["TimeLimit.truncated"] and not infos[i].get("diverged", False))
+            sim_seconds += config.steps_per_iteration * config.n_envs * env.dt_policy
+            x_new, y_new, k_new = new.arrays()
+            if norm is None:
+                norm = Normalization(x_new.mean(axis=0), x_new.var(axis=0), config.clip_obs, 1e-8)
+            error = {}
+            if student is not None:
+                diff = np.mean((student.batch(x_new) - y_new) ** 2, axis=1)
+                error = {kind: float(diff[k_new == k].mean()) for k, kind in enumerate(kinds) if (k_new == k).any()}
+            labels.add(x_new, y_new, k_new)
+            x_all, y_all, _ = labels.arrays()
+            x = torch.as_tensor(norm_obs(norm, x_all))
+            loss = fit(actor, optimizer, x, torch.as_tensor(y_all), config.gradient_steps, config.batch_size, generator)
+            data = _student_data(
+                actor, norm, env_config, {**(source or {}), "iteration": it, "versions": source_versions()}, action_dim
+            )
+            write_policy_dir(out_dir / "iterations" / iteration_name(it) / "policy", data)
+            student = TorchPolicy(data)
+            row = {
+                "iteration": it,
+                "driver": driver,
+                "samples": int(x_all.shape[0]),
+                "student_error_before_fit": error,
+                "fit_loss": loss,
+                "episodes_ended": ended,
+                "falls": falls,
+                "mean_level": mean_levels([t.curriculum for t in env.terrains], kinds),
+                "sim_seconds": sim_seconds,
+                "wall_seconds": time.perf_counter() - t0,
+            }
+            rows.append(row)
+            if log is not None:
+                log(row)
+    finally:
+        env.close()
+    return rows
+
+
+def norm_obs(norm: Normalization, obs: np.ndarray) -> np.ndarray:
+    """(n, d) float32 normalised observations, as :class:`TorchPolicy` feeds its actor."""
+    return np.clip((obs - norm.mean) / norm.std(), -norm.clip, norm.clip).astype(np.float32)
+
+
+def iteration_name(it: int) -> str:
+    """``iter_<k>`` (zero-padded to 3 digits, so names sort as numbers)."""
+    return f"iter_{int(it):03d}"
