@@ -191,13 +191,18 @@ def test_distill_script_writes_a_run_the_tools_take(tmp_path, capsys):
     assert seeded["config"]["seed"] == 3 and seeded["iterations"][0]["fit_loss"] != record["iterations"][0]["fit_loss"]
 
 
-def test_the_shipped_student_is_its_recipes_pick():
-    shipped = REPO_ROOT / "policies" / "adaptive_suite_distilled"
+@pytest.mark.parametrize(
+    "name, seed",
+    [("adaptive_suite_distilled", 0), ("adaptive_suite_distilled_seed1", 1), ("adaptive_suite_distilled_seed2", 2)],
+)
+def test_the_shipped_students_are_their_recipes_picks(name, seed):
+    shipped = REPO_ROOT / "policies" / name
     spec = DistillFile.read(SUITE)
     data = read_policy_dir(shipped / "policy")
     assert data.env == spec.env and data.layout.net_arch == spec.config.net_arch
     record = json.loads((shipped / "distill.json").read_text())
-    assert record["config"] == spec.config.to_dict() and len(record["iterations"]) == spec.config.iterations
+    assert record["config"] == replace(spec.config, seed=seed).to_dict()
+    assert len(record["iterations"]) == spec.config.iterations
     # its teachers are the recipe's, unchanged since (weights digests)
     for kind, teacher in spec.teachers.items():
         digest = record["teachers"][kind]
@@ -210,4 +215,7 @@ def test_the_shipped_student_is_its_recipes_pick():
     assert names == [f"iter_{i:03d}" for i in range(15, 20)]
     best = min(selection["rows"], key=lambda r: (r["falls"], -r["distance_mean"]))
     assert selection["ranked"][0] == best["policy"]
-    assert best["policy"].endswith(f"iter_{data.source['iteration']:03d}")
+    assert (
+        best["policy"]
+        == f"runs/{'distill_suite' + (f'_seed{seed}' if seed else '')}/iterations/iter_{data.source['iteration']:03d}"
+    )
