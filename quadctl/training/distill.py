@@ -235,7 +235,7 @@ def _student_data(
 
 @dataclass
 class Labels:
-    """The aggregated data: raw observations, the teachers' actions, each sample's kind index."""
+    """One iteration's data: raw observations, the teachers' actions, each sample's kind index."""
 
     obs: list[np.ndarray] = field(default_factory=list)
     actions: list[np.ndarray] = field(default_factory=list)
@@ -336,7 +336,9 @@ def distill(
     # seed + i would give seed 1 the episodes of seed 0's members 1 .. N-1).
     env.seed(config.seed * config.n_envs)
     obs = env.reset()
-    labels = Labels()
+    # All labels so far, the observations normalised once (the normalisation is fixed after iteration 0).
+    x_parts: list[np.ndarray] = []
+    y_parts: list[np.ndarray] = []
     norm: Normalization | None = None
     student: TorchPolicy | None = None
     rows: list[dict[str, Any]] = []
@@ -365,10 +367,10 @@ def distill(
             if student is not None:
                 diff = np.mean((student.batch(x_new) - y_new) ** 2, axis=1)
                 error = {kind: float(diff[k_new == k].mean()) for k, kind in enumerate(kinds) if (k_new == k).any()}
-            labels.add(x_new, y_new, k_new)
-            x_all, y_all, _ = labels.arrays()
-            x = torch.as_tensor(norm_obs(norm, x_all))
-            loss = fit(actor, optimizer, x, torch.as_tensor(y_all), config.gradient_steps, config.batch_size, generator)
+            x_parts.append(norm_obs(norm, x_new))
+            y_parts.append(y_new)
+            x, y = torch.as_tensor(np.concatenate(x_parts)), torch.as_tensor(np.concatenate(y_parts))
+            loss = fit(actor, optimizer, x, y, config.gradient_steps, config.batch_size, generator)
             data = _student_data(
                 actor, norm, env_config, {**(source or {}), "iteration": it, "versions": source_versions()}, action_dim
             )
@@ -377,7 +379,7 @@ def distill(
             row = {
                 "iteration": it,
                 "driver": driver,
-                "samples": int(x_all.shape[0]),
+                "samples": int(x.shape[0]),
                 "student_error_before_fit": error,
                 "fit_loss": loss,
                 "episodes_ended": ended,
