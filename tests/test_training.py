@@ -27,6 +27,7 @@ from quadctl.training import (
     train,
     verify_checkpoint,
 )
+from quadctl.training.fanout import rank_key
 
 TINY = dict(
     env=EnvConfig(terrain=TerrainConfig(world=None, seeds=(0, 1)), episode_seconds=2.0, randomize=True),
@@ -491,7 +492,7 @@ def test_validate_policies_ranks_policies_on_the_same_fresh_trials(tiny_run, tmp
     record = json.loads(out.read_text())
     assert record["validation_terrain_seeds"] == [10_040, 10_041] and record["reset_seed_start"] == 5_040
     rows = {r["policy"]: r for r in record["rows"]}
-    assert record["ranked"] == sorted(rows, key=lambda p: validate.rank_key(rows[p]))
+    assert record["ranked"] == sorted(rows, key=lambda p: rank_key(rows[p]))
     direct = validation_rows(config.env, [early], [10_040, 10_041], 5_040, 0.5, LocalExecutor())
     assert rows[str(early)]["distance_mean"] == direct[0]["distance_mean"]
     assert rows[str(early)]["distance_mean"] != rows[str(run_dir)]["distance_mean"]  # two policies, two rows

@@ -35,17 +35,12 @@ from quadctl.parallel import make_executor
 from quadctl.policy_format import POLICY_DIR, read_policy_dir
 from quadctl.splits import check_split
 from quadctl.training import read_run_config
-from quadctl.training.fanout import validation_rows
+from quadctl.training.fanout import rank_key, validation_rows
 from quadctl.training.policies import CONFIG_FILE, check_policy_env
 
 #: The first validation terrain seed and reset seed: after select_checkpoint.py's first set of 20
 #: trials (10000, 5000) and its confirmation's (10020, 5020).
 SEED_START, RESET_SEED_START = 10_040, 5_040
-
-
-def rank_key(row: dict) -> tuple:
-    """The rule as a sort key: fewest falls, then the largest mean distance."""
-    return (row["falls"], -row["distance_mean"])
 
 
 @command

@@ -47,6 +47,7 @@ from quadctl.policy_format import Normalization, PolicyData, write_policy_dir
 from quadctl.policy_format.actor import Actor, TorchPolicy
 from quadctl.policy_format.network import NetworkLayout
 from quadctl.policy_format.sb3 import source_versions
+from quadctl.training.fanout import rank_key
 from quadctl.validation import (
     read_yaml_file,
     require_float,
@@ -206,7 +207,7 @@ def teachers_from_validation(record: Mapping[str, Any], kinds: tuple[str, ...]) 
             for label, r in row.get("per_terrain", {}).items():
                 if label.split()[1] != kind:
                     continue
-                key = (r["falls"], -r["distance_mean"])
+                key = rank_key(r)
                 if best is None or key < best[0]:
                     best = (key, row["policy"])
         if best is None:
@@ -216,16 +217,8 @@ def teachers_from_validation(record: Mapping[str, Any], kinds: tuple[str, ...]) 
 
 
 def _student_data(
-    actor: Actor, norm: Normalization, env: EnvConfig, source: dict[str, Any], action_dim: int
+    actor: Actor, layout: NetworkLayout, norm: Normalization, env: EnvConfig, source: dict[str, Any]
 ) -> PolicyData:
-    layout = NetworkLayout(
-        observation_dim=env.observation_dim,
-        action_dim=action_dim,
-        net_arch=tuple(m.out_features for m in actor.policy_net if isinstance(m, torch.nn.Linear)),
-        activation="tanh",
-        action_low=(-1.0,) * action_dim,
-        action_high=(1.0,) * action_dim,
-    )
     weights = {}
     for name, value in actor.state_dict().items():
         key = f"mlp_extractor.{name}" if name.startswith("policy_net.") else name
@@ -372,7 +365,7 @@ def distill(
             x, y = torch.as_tensor(np.concatenate(x_parts)), torch.as_tensor(np.concatenate(y_parts))
             loss = fit(actor, optimizer, x, y, config.gradient_steps, config.batch_size, generator)
             data = _student_data(
-                actor, norm, env_config, {**(source or {}), "iteration": it, "versions": source_versions()}, action_dim
+                actor, layout, norm, env_config, {**(source or {}), "iteration": it, "versions": source_versions()}
             )
             write_policy_dir(out_dir / "iterations" / iteration_name(it) / "policy", data)
             student = TorchPolicy(data)

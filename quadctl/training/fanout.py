@@ -116,6 +116,12 @@ def evaluate_rows(jobs: list[RowJob], executor: Executor) -> list[tuple[RowSumma
     return out
 
 
+def rank_key(row: dict) -> tuple:
+    """The checkpoint rule as a sort key of a validation row: fewest falls, then the largest mean
+    distance."""
+    return (row["falls"], -row["distance_mean"])
+
+
 def validation_rows(
     env_config: EnvConfig | Sequence[EnvConfig],
     sources: list[Path],
