@@ -57,12 +57,17 @@ def suite_jobs(
     gaits: dict[str, Callable[[str, int], GaitParams | None]],
     policies: dict[str, TrainedPolicy],
     footholds: dict[str, Footholds] | None = None,
+    split: str = "test",
+    seed_offset: int = 0,
+    reset_seed_start: int = RESET_SEED_START,
 ) -> tuple[list[tuple[str, str, int]], list[RowJob], list[str]]:
     """The rows to run: (controller, kind, level) keys, their jobs, and the rows that could not be
     built (a fixed gait not searched or tuned yet), as messages. ``footholds``: the fixed-gait rows
-    (by name) that walk with foothold heights from the terrain map, and their settings."""
-    seeds = list(split_seeds("test", trials))
-    specs = trial_specs(seeds, trials, RESET_SEED_START)
+    (by name) that walk with foothold heights from the terrain map, and their settings. Trial i
+    walks terrain seed ``seed_offset + i`` of ``split`` (the suite's results: the test split from
+    its start) from reset seed ``reset_seed_start + i``."""
+    seeds = list(split_seeds(split, trials, seed_offset))
+    specs = trial_specs(seeds, trials, reset_seed_start)
     keys, jobs, missing = [], [], []
     files = {name: policy_files(p.data) for name, p in policies.items()}
     for kind in kinds:
@@ -93,9 +98,14 @@ def run_suite(
     policies: dict[str, TrainedPolicy],
     executor: Executor,
     footholds: dict[str, Footholds] | None = None,
+    split: str = "test",
+    seed_offset: int = 0,
+    reset_seed_start: int = RESET_SEED_START,
 ) -> tuple[list[SuiteRow], list[str]]:
-    """Run every row (see :func:`suite_jobs`) on ``executor``."""
-    keys, jobs, missing = suite_jobs(kinds, levels, trials, seconds, gaits, policies, footholds)
+    """Run every row (see :func:`suite_jobs`, which takes the trial seeds' arguments) on ``executor``."""
+    keys, jobs, missing = suite_jobs(
+        kinds, levels, trials, seconds, gaits, policies, footholds, split, seed_offset, reset_seed_start
+    )
     results = evaluate_rows(jobs, executor)
     rows = [SuiteRow(c, k, lv, summary) for (c, k, lv), (summary, _) in zip(keys, results, strict=True)]
     return rows, missing

@@ -4,25 +4,32 @@ from __future__ import annotations
 
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 from conftest import REPO_ROOT, load_script
 
+from quadctl.envs.batched import BatchedWalkVecEnv
 from quadctl.envs.config import EnvConfig
 from quadctl.envs.height_scan import HeightScan
 from quadctl.errors import ConfigError, UsageError
 from quadctl.fileio import sha256_file
+from quadctl.gait import GaitParams, load_gait
 from quadctl.policy_format import WEIGHTS_FILE, read_policy_dir
 from quadctl.policy_format.actor import TorchPolicy, load_torch_policy
+from quadctl.suite_report import FOOTHOLD_ROW
 from quadctl.training import load_policy, read_run_config
 from quadctl.training.distill import (
     DistillConfig,
     DistillFile,
+    GaitTeacher,
     check_teacher_env,
     distill,
+    gait_teachers_from_suite,
     label,
+    teacher_table,
     teachers_from_validation,
 )
 
@@ -109,13 +116,88 @@ def test_labels_come_from_each_samples_own_teacher():
     norm = teachers["bumps"].data.normalization
     obs = norm.mean + rng.normal(size=(40, norm.size)) * norm.std()
     ids = rng.integers(len(KINDS), size=40)
-    got = label(teachers, KINDS, ids, obs)
+    unique, table = teacher_table(teachers, {}, KINDS, 5)
+    assert len(unique) == 2 and (table == table[:, :1]).all()  # one teacher per kind, at every level
+    got = label(unique, table[ids, 3], obs)
     blocks = ids == KINDS.index("blocks")
     assert blocks.any() and (~blocks).any()
     # (a batch of another size may round the last float32 bits differently: other kernels)
     np.testing.assert_allclose(got[blocks], teachers["blocks"].batch(obs[blocks]), atol=1e-5)
     np.testing.assert_allclose(got[~blocks], teachers["bumps"].batch(obs[~blocks]), atol=1e-5)
     assert np.abs(got[blocks] - teachers["bumps"].batch(obs[blocks])).max() > 1e-3  # the teachers differ
+
+
+GAITS = REPO_ROOT / "gaits" / "search_footholds"
+
+
+def test_a_gait_teacher_steers_the_parameters_to_its_gait_and_holds_them():
+    env_config = _env()
+    gait = load_gait(GAITS / "stairs_down_L5.yaml")
+    teacher = GaitTeacher(gait, env_config)
+    env = BatchedWalkVecEnv(env_config, 2, 1)
+    try:
+        env.seed(7)
+        obs = env.reset()
+        start = env.controller.params.copy()
+        np.testing.assert_allclose(teacher.params_in_force(obs), start, atol=1e-12)  # read back from obs
+        assert np.abs(start - gait.as_array()).max() > 0.01
+        for _ in range(30):
+            actions = teacher.batch(obs)
+            assert (actions[:, 4:] == 0).all() and (np.abs(actions) <= 1).all()  # no foot residuals
+            obs, *_ = env.step(actions)
+        np.testing.assert_allclose(env.controller.params, np.repeat(gait.as_array()[None], 2, 0), atol=1e-9)
+        assert np.abs(teacher.batch(obs)[:, :4]).max() < 1e-6  # there: it holds them
+    finally:
+        env.close()
+
+
+def test_a_gait_teacher_refuses_what_the_action_cannot_reach():
+    env_config = _env()
+    with pytest.raises(ConfigError, match="inside the gait ranges"):
+        GaitTeacher(GaitParams(cycle_time=0.9), env_config)
+    with pytest.raises(ConfigError, match="duty_factor"):
+        GaitTeacher(GaitParams(duty_factor=0.6), env_config)
+    with pytest.raises(ConfigError, match="delta"):
+        GaitTeacher(GaitParams(), replace(env_config, param_action="offset"))
+
+
+def _cell(controller: str, kind: str, level: int, falls: int, distance: float) -> dict:
+    return {"controller": controller, "kind": kind, "level": level, "falls": falls, "distance_mean": distance}
+
+
+def test_gait_teachers_take_the_levels_where_the_gait_wins_by_the_rule():
+    teachers = {"stairs_down": str(FALL4), "blocks": str(SEED1)}
+    record = {
+        "split": "validation",
+        "policies": {"fall x4": str(FALL4 / "policy"), "seed 1": str(SEED1)},  # as the suite records them, or not
+        "rows": [
+            _cell("fall x4", "stairs_down", 4, 1, 6.0),
+            _cell(FOOTHOLD_ROW, "stairs_down", 4, 1, 6.0),  # a tie keeps the policy
+            _cell("fall x4", "stairs_down", 5, 5, 4.0),
+            _cell(FOOTHOLD_ROW, "stairs_down", 5, 0, 3.0),  # fewer falls wins though it walks less
+            _cell("seed 1", "blocks", 2, 0, 9.0),
+            _cell(FOOTHOLD_ROW, "blocks", 2, 0, 9.5),  # same falls, farther
+            _cell("seed 1", "stairs_down", 3, 0, 1.0),  # not the kind's teacher: ignored
+            _cell(FOOTHOLD_ROW, "stairs_down", 3, 0, 9.0),
+            _cell("fall x4", "stairs_down", 3, 1, 8.0),
+        ],
+    }
+    got = gait_teachers_from_suite(record, teachers, GAITS)
+    assert got == {("stairs_down", 5): str(GAITS / "stairs_down_L5.yaml"), ("blocks", 2): str(GAITS / "blocks_L2.yaml"),
+                   ("stairs_down", 3): str(GAITS / "stairs_down_L3.yaml")}  # fmt: skip
+    with pytest.raises(ConfigError, match="validation"):
+        gait_teachers_from_suite(dict(record, split="test"), teachers, GAITS)
+    with pytest.raises(ConfigError, match="rows of the teacher"):
+        gait_teachers_from_suite(record, {"bumps": str(SUITE)}, GAITS)
+    unique, table = teacher_table(
+        {k: load_torch_policy(Path(v) / "policy") for k, v in teachers.items()},
+        {cell: GaitTeacher(load_gait(path), _env()) for cell, path in got.items()},
+        ("blocks", "stairs_down"),
+        5,
+    )
+    assert len(unique) == 5 and table[1, 5] != table[1, 4] == table[1, 0] and table[0, 2] != table[0, 1]
+    with pytest.raises(ConfigError, match="gait_teachers"):
+        teacher_table({"blocks": unique[0]}, {("slopes", 1): unique[1]}, ("blocks",), 5)
 
 
 @pytest.fixture(scope="module")
@@ -191,23 +273,38 @@ def test_distill_script_writes_a_run_the_tools_take(tmp_path, capsys):
     assert seeded["config"]["seed"] == 3 and seeded["iterations"][0]["fit_loss"] != record["iterations"][0]["fit_loss"]
 
 
+GAITS_RECIPE = REPO_ROOT / "training" / "experiments" / "distill_suite_gaits.yaml"
+
+
 @pytest.mark.parametrize(
-    "name, seed",
-    [("adaptive_suite_distilled", 0), ("adaptive_suite_distilled_seed1", 1), ("adaptive_suite_distilled_seed2", 2)],
+    "recipe, name, seed",
+    [
+        (SUITE, "adaptive_suite_distilled", 0),
+        (SUITE, "adaptive_suite_distilled_seed1", 1),
+        (SUITE, "adaptive_suite_distilled_seed2", 2),
+        (GAITS_RECIPE, "adaptive_suite_distilled_gaits", 0),
+        (GAITS_RECIPE, "adaptive_suite_distilled_gaits_seed1", 1),
+        (GAITS_RECIPE, "adaptive_suite_distilled_gaits_seed2", 2),
+    ],
 )
-def test_the_shipped_students_are_their_recipes_picks(name, seed):
+def test_the_shipped_students_are_their_recipes_picks(recipe, name, seed, monkeypatch):
+    monkeypatch.chdir(REPO_ROOT)  # the recipes' paths are relative to the repository
     shipped = REPO_ROOT / "policies" / name
-    spec = DistillFile.read(SUITE)
+    spec = DistillFile.read(recipe)
     data = read_policy_dir(shipped / "policy")
     assert data.env == spec.env and data.layout.net_arch == spec.config.net_arch
     record = json.loads((shipped / "distill.json").read_text())
     assert record["config"] == replace(spec.config, seed=seed).to_dict()
     assert len(record["iterations"]) == spec.config.iterations
-    # its teachers are the recipe's, unchanged since (weights digests)
+    # its teachers are the recipe's, unchanged since (weights digests; the gait files' digests)
     for kind, teacher in spec.teachers.items():
         digest = record["teachers"][kind]
         assert digest["policy"] == teacher == data.source["distilled_from"][kind]["policy"]
         assert digest["weights_sha256"] == sha256_file(REPO_ROOT / teacher / "policy" / WEIGHTS_FILE)
+    gaits = record.get("gait_teachers", {})
+    assert sorted(gaits) == sorted(f"{kind} L{level}" for kind, level in spec.gait_teachers)
+    for (kind, level), path in spec.gait_teachers.items():
+        assert gaits[f"{kind} L{level}"] == {"gait": path, "sha256": sha256_file(REPO_ROOT / path)}
     # the pick: first by the rule among the last five iterations on the selection trials (10000+)
     selection = json.loads((shipped / "selection.json").read_text())
     assert selection["validation_terrain_seeds"][0] == 10_000 and selection["reset_seed_start"] == 5_000
@@ -215,7 +312,5 @@ def test_the_shipped_students_are_their_recipes_picks(name, seed):
     assert names == [f"iter_{i:03d}" for i in range(15, 20)]
     best = min(selection["rows"], key=lambda r: (r["falls"], -r["distance_mean"]))
     assert selection["ranked"][0] == best["policy"]
-    assert (
-        best["policy"]
-        == f"runs/{'distill_suite' + (f'_seed{seed}' if seed else '')}/iterations/iter_{data.source['iteration']:03d}"
-    )
+    run = recipe.stem + (f"_seed{seed}" if seed else "")
+    assert best["policy"] == f"runs/{run}/iterations/iter_{data.source['iteration']:03d}"

@@ -183,3 +183,19 @@ def test_evaluate_suite_through_evaluate_py_writes_every_row(tmp_path):
         script.main.__wrapped__(
             [*argv_two, "--extra-model", f"CasADi gait={REPO_ROOT / 'policies' / 'adaptive_suite'}"]
         )
+
+
+def test_suite_rows_run_on_the_split_and_seeds_asked_for():
+    from quadctl.gait import GaitParams
+    from quadctl.suite_report import RESET_SEED_START, suite_jobs
+
+    gaits = {"Default gait": lambda kind, level: GaitParams()}
+    _, test_jobs, _ = suite_jobs(["blocks"], [2], 3, 1.0, gaits, {})
+    (job,) = test_jobs
+    assert [s.terrain_seed for s in job.specs] == [20_000, 20_001, 20_002]
+    assert [s.reset_seed for s in job.specs] == [RESET_SEED_START + i for i in range(3)]
+    _, jobs, _ = suite_jobs(["blocks"], [2], 3, 1.0, gaits, {}, None, "validation", 100, 5100)
+    (job,) = jobs
+    assert [s.terrain_seed for s in job.specs] == [10_100, 10_101, 10_102]
+    assert [s.reset_seed for s in job.specs] == [5100, 5101, 5102]
+    assert job.env["terrain"]["seeds"] == {"start": 10_100, "count": 3}

@@ -6,8 +6,10 @@
         --seed-start 10000 --reset-seed-start 5000 --workers 2     # pick an iteration
 
 The file names the student's environment (a curriculum over terrain kinds), a teacher per kind
-(or a ``validate_policies.py`` record to pick them from: per kind, fewest falls, then distance)
-and the DAgger settings (quadctl.training.distill). Writes ``runs/<name>/``:
+(or a ``validate_policies.py`` record to pick them from: per kind, fewest falls, then distance),
+optionally fixed gaits that teach the levels where they beat a kind's teacher on validation
+terrain (``gait_teachers``: an ``evaluate_suite.py --split validation`` record and a gait
+directory), and the DAgger settings (quadctl.training.distill). Writes ``runs/<name>/``:
 
 - ``iterations/iter_<k>/`` every iteration's student (``policy/``, pickle-free, and
   ``config.yaml``, so every tool that takes a policy directory takes it);
@@ -32,7 +34,7 @@ from quadctl.fileio import sha256_file, write_json_atomic, write_text_atomic
 from quadctl.policy_format import POLICY_DIR, WEIGHTS_FILE
 from quadctl.policy_format.actor import load_torch_policy
 from quadctl.training import TrainConfig, command_line
-from quadctl.training.distill import DistillFile, distill, iteration_name
+from quadctl.training.distill import DistillFile, distill, iteration_name, load_gait_teacher
 from quadctl.training.policies import CONFIG_FILE, safe_policy_dir
 
 
@@ -57,6 +59,10 @@ def main(argv: list[str] | None = None) -> int:
             raise UsageError(f"teacher of {kind!r}: {home} holds no pickle-free policy directory")
         teachers[kind] = load_torch_policy(found)
         digests[kind] = {"policy": home, "weights_sha256": sha256_file(found / WEIGHTS_FILE)}
+    gait_teachers, gait_digests = {}, {}
+    for (kind, level), path in sorted(spec.gait_teachers.items()):
+        gait_teachers[(kind, level)] = load_gait_teacher(path, spec.env)
+        gait_digests[f"{kind} L{level}"] = {"gait": path, "sha256": sha256_file(Path(path))}
     c = spec.config
     train_config = TrainConfig(
         env=spec.env, total_timesteps=c.iterations * c.steps_per_iteration * c.n_envs, seed=c.seed,
@@ -64,8 +70,13 @@ def main(argv: list[str] | None = None) -> int:
     )  # fmt: skip
     config_text = yaml_dump(train_config.to_dict())
     source = {"distilled_from": digests, "command": command_line()}
+    if gait_digests:
+        source["gait_teachers"] = gait_digests
     out.mkdir(parents=True)
     print(f"teachers: {', '.join(f'{k} {v}' for k, v in spec.teachers.items())}", flush=True)
+    if gait_digests:
+        cells = ", ".join(f"{k} {v['gait']}" for k, v in gait_digests.items())
+        print(f"gait teachers: {cells}", flush=True)
     started = time.perf_counter()
 
     def log(row: dict) -> None:
@@ -79,14 +90,20 @@ def main(argv: list[str] | None = None) -> int:
             flush=True,
         )
 
-    rows = distill(spec.env, teachers, c, out, source, log)
+    rows = distill(spec.env, teachers, c, out, source, log, gait_teachers)
     wall = time.perf_counter() - started
     last = out / "iterations" / iteration_name(c.iterations - 1)
     shutil.copytree(last / POLICY_DIR, out / POLICY_DIR)
     write_text_atomic(out / CONFIG_FILE, config_text)
     write_json_atomic(
         out / "distill.json",
-        {"config": c.to_dict(), "teachers": digests, "command": command_line(), "iterations": rows},
+        {
+            "config": c.to_dict(),
+            "teachers": digests,
+            **({"gait_teachers": gait_digests} if gait_digests else {}),
+            "command": command_line(),
+            "iterations": rows,
+        },
     )
     write_json_atomic(
         out / "timing.json",

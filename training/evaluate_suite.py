@@ -12,6 +12,10 @@ the learned policies (--model, the blind adaptive policy; --perceptive-model, on
 with a height scan; --residual-model; --extra-model LABEL=PATH, any number, each a row LABEL).
 Writes JSON, a Markdown table and a PNG with the 95 % intervals (quadctl.suite_report).
 ``training/evaluate.py --suite`` runs this script.
+
+The results are on test terrain (``--split test``, from its first seed). ``--split validation``
+with ``--seed-offset`` and ``--reset-seed-start`` runs the same rows on validation terrain, for
+choices that must not see the test trials (the distillation's teachers per kind and level).
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from quadctl.cli import (
     add_ray_argument,
     add_workers_argument,
     command,
+    nonnegative_int,
     path_or_none,
     positive_float,
     positive_int,
@@ -34,7 +39,7 @@ from quadctl.footholds import Footholds
 from quadctl.gait import GaitParams, load_gait
 from quadctl.parallel import make_executor
 from quadctl.suite import SUITE_LEVELS
-from quadctl.suite_report import FOOTHOLD_ROW, run_suite, write_report
+from quadctl.suite_report import FOOTHOLD_ROW, RESET_SEED_START, run_suite, write_report
 from quadctl.terrain import KINDS, LEVEL_RANGE
 from quadctl.training import load_policy
 
@@ -107,12 +112,18 @@ def run(args: argparse.Namespace) -> int:
         policies,
         make_executor(args.ray, args.workers),
         footholds,
+        getattr(args, "split", "test"),
+        getattr(args, "seed_offset", 0),
+        getattr(args, "reset_seed_start", RESET_SEED_START),
     )
     meta = {
         "trials": args.trials,
         "seconds": args.seconds,
         "kinds": args.kinds,
         "levels": args.levels,
+        "split": getattr(args, "split", "test"),
+        "seed_offset": getattr(args, "seed_offset", 0),
+        "reset_seed_start": getattr(args, "reset_seed_start", RESET_SEED_START),
         "policies": {name: str(p.directory) for name, p in policies.items()},
     }
     table = write_report(rows, missing, meta, args.suite_json, args.suite_table, args.suite_plot)
@@ -158,6 +169,18 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--trials", type=positive_int, default=20, help="trials per row")
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per trial")
+    p.add_argument(
+        "--split", choices=("test", "validation"), default="test", help="terrain seeds of the trials (default test)"
+    )
+    p.add_argument(
+        "--seed-offset", type=nonnegative_int, default=0, help="trial i walks seed OFFSET + i of the split (default 0)"
+    )
+    p.add_argument(
+        "--reset-seed-start",
+        type=nonnegative_int,
+        default=RESET_SEED_START,
+        help=f"trial i starts from reset seed START + i (default {RESET_SEED_START})",
+    )
     add_ray_argument(p, "the rows")
     add_workers_argument(p, "the rows")
     add_arguments(p)

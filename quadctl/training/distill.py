@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
@@ -40,13 +40,16 @@ import numpy as np
 import torch
 
 from quadctl.envs.batched import BatchedWalkVecEnv
-from quadctl.envs.config import EnvConfig
+from quadctl.envs.config import LAYOUT_DIMS, EnvConfig
 from quadctl.envs.curriculum import mean_levels
+from quadctl.envs.scaling import env_robot, robot_scaling
 from quadctl.errors import ConfigError, reject_unknown_fields
-from quadctl.policy_format import Normalization, PolicyData, write_policy_dir
+from quadctl.gait import PARAM_NAMES, GaitParams, load_gait
+from quadctl.policy_format import POLICY_DIR, Normalization, PolicyData, write_policy_dir
 from quadctl.policy_format.actor import Actor, TorchPolicy
 from quadctl.policy_format.network import NetworkLayout
 from quadctl.policy_format.sb3 import source_versions
+from quadctl.suite_report import FOOTHOLD_ROW
 from quadctl.training.fanout import rank_key
 from quadctl.validation import (
     read_yaml_file,
@@ -127,11 +130,16 @@ class DistillConfig:
 class DistillFile:
     """A distillation experiment file: ``env`` (the student's EnvConfig), ``teachers`` (kind ->
     policy directory, or ``{from: <validate_policies.py JSON>}`` to pick them by
-    :func:`teachers_from_validation`), ``distill`` (:class:`DistillConfig` fields)."""
+    :func:`teachers_from_validation`), optionally ``gait_teachers`` (``{from: <evaluate_suite.py
+    JSON>, gaits: <directory of <kind>_L<level>.yaml>}``: the fixed gaits that take over a kind's
+    level where they beat its teacher, by :func:`gait_teachers_from_suite`), ``distill``
+    (:class:`DistillConfig` fields)."""
 
     env: EnvConfig
     teachers: dict[str, str]
     config: DistillConfig
+    #: (kind, level) -> gait file of the fixed gait that teaches that level instead of the kind's policy.
+    gait_teachers: dict[tuple[str, int], str] = field(default_factory=dict)
 
     @classmethod
     def read(cls, path: Path) -> DistillFile:
@@ -142,7 +150,7 @@ class DistillFile:
                 ``from`` record that does not cover every curriculum kind.
         """
         data = read_yaml_file(path, "a YAML mapping with env, teachers and distill")
-        reject_unknown_fields("distill file", ("env", "teachers", "distill"), data)
+        reject_unknown_fields("distill file", ("env", "teachers", "gait_teachers", "distill"), data)
         for key in ("env", "teachers"):
             if key not in data:
                 raise ConfigError("distill file", key, None, "a mapping (required)")
@@ -161,7 +169,17 @@ class DistillFile:
             teachers = {
                 k: require_str("distill file", f"teachers.{k}", v, "a policy directory") for k, v in spec.items()
             }
-        return cls(env, teachers, DistillConfig.from_dict(data.get("distill", {})))
+        gait_teachers: dict[tuple[str, int], str] = {}
+        if data.get("gait_teachers") is not None:
+            gspec = require_mapping("distill file", "gait_teachers", data["gait_teachers"])
+            reject_unknown_fields("distill file: gait_teachers", ("from", "gaits"), gspec)
+            for key in ("from", "gaits"):
+                if key not in gspec:
+                    raise ConfigError("distill file", f"gait_teachers.{key}", None, "a path (required)")
+            record = read_json_file(Path(require_str("distill file", "gait_teachers.from", gspec["from"], "a path")))
+            gaits = Path(require_str("distill file", "gait_teachers.gaits", gspec["gaits"], "a directory"))
+            gait_teachers = gait_teachers_from_suite(record, teachers, gaits)
+        return cls(env, teachers, DistillConfig.from_dict(data.get("distill", {})), gait_teachers)
 
 
 def read_json_file(path: Path) -> Any:
@@ -169,9 +187,108 @@ def read_json_file(path: Path) -> Any:
     try:
         return json.loads(Path(path).read_text())
     except (OSError, ValueError) as exc:
+        raise ConfigError("distill file", "from", str(path), f"a readable JSON record ({exc})") from exc
+
+
+def gait_teachers_from_suite(
+    record: Mapping[str, Any], teachers: Mapping[str, str], gaits: Path, row: str = FOOTHOLD_ROW
+) -> dict[tuple[str, int], str]:
+    """The (kind, level) cells where the fixed gait of ``gaits/<kind>_L<level>.yaml`` (the suite's
+    rows ``row``) is first by the checkpoint rule against the kind's teacher policy (the suite's
+    rows of the label whose directory is that teacher): fewest falls, then the largest mean
+    distance; a tie keeps the policy. ``record`` is an ``evaluate_suite.py`` JSON, run on
+    validation terrain for this choice.
+
+    Raises:
+        ConfigError: a record not on validation terrain, a teacher without rows in it, a cell
+            the gait wins whose gait file is missing.
+    """
+    if record.get("split") != "validation":
         raise ConfigError(
-            "distill file", "teachers.from", str(path), f"a readable validate_policies.py JSON ({exc})"
-        ) from exc
+            "distill",
+            "gait_teachers.from",
+            record.get("split"),
+            "an evaluate_suite.py record run with --split validation",
+        )
+    label_of = {_home(v): k for k, v in record.get("policies", {}).items()}
+    cells: dict[tuple[str, str, int], Mapping[str, Any]] = {
+        (r["controller"], r["kind"], int(r["level"])): r for r in record["rows"]
+    }
+    out: dict[tuple[str, int], str] = {}
+    for kind, home in teachers.items():
+        label = label_of.get(_home(home))
+        if label is None:
+            raise ConfigError("distill", "gait_teachers.from", kind, f"a record with rows of the teacher {home}")
+        levels = sorted(lv for c, k, lv in cells if c == label and k == kind)
+        for level in levels:
+            gait = cells.get((row, kind, level))
+            if gait is None or rank_key(gait) >= rank_key(cells[(label, kind, level)]):
+                continue
+            path = gaits / f"{kind}_L{level}.yaml"
+            if not path.is_file():
+                raise ConfigError("distill", "gait_teachers.gaits", str(path), "the gait file of the winning row")
+            out[(kind, level)] = str(path)
+    return out
+
+
+def _home(path: str | Path) -> Path:
+    """A policy's directory, resolved (the suite records a policy by its ``policy/`` directory)."""
+    p = Path(path).resolve()
+    return p.parent if p.name == POLICY_DIR else p
+
+
+class GaitTeacher:
+    """A fixed gait as a teacher: each step, the action that takes the gait parameters in force to
+    the gait's (clipped to +-1, as the environment clips it) and no foot residuals.
+
+    The parameters in force are read back from the observation's normalised entries, so the
+    label is a function of the observation alone, as a policy's is. The environment must adapt
+    all four parameters by per-step deltas (``param_action="delta"``), with the gait's duty
+    factor and pattern, and hold the gait inside its ranges.
+    """
+
+    def __init__(self, gait: GaitParams, env: EnvConfig, name: str = "gait") -> None:
+        owner = "GaitTeacher"
+        if env.adapted_params != PARAM_NAMES or env.param_action != "delta":
+            raise ConfigError(
+                owner, f"{name}: env", f"adapted {env.adapted_params}, param_action {env.param_action!r}",
+                f"every gait parameter {PARAM_NAMES} adapted by per-step deltas ('delta')",
+            )  # fmt: skip
+        scaling = robot_scaling(env, env_robot(env, None, owner))
+        ranges = scaling.ranges
+        nominal = env.gait if env.gait is not None else ranges.defaults()
+        if (gait.duty_factor, gait.pattern) != (nominal.duty_factor, nominal.pattern):
+            raise ConfigError(
+                owner, f"{name}: duty_factor, pattern", (gait.duty_factor, gait.pattern),
+                f"the environment's ({nominal.duty_factor}, {nominal.pattern!r}): the action cannot change them",
+            )  # fmt: skip
+        self.lo = np.array([getattr(ranges, p).min for p in PARAM_NAMES])
+        self.hi = np.array([getattr(ranges, p).max for p in PARAM_NAMES])
+        self.target = gait.as_array()[: len(PARAM_NAMES)]
+        outside = [p for p, v, a, b in zip(PARAM_NAMES, self.target, self.lo, self.hi, strict=True) if not a <= v <= b]
+        if outside:
+            raise ConfigError(owner, f"{name}: {', '.join(outside)}", self.target.tolist(), "inside the gait ranges")
+        self.scales = np.array([scaling.delta_scales[p] for p in PARAM_NAMES])
+        self.column = LAYOUT_DIMS[env.observation] + (3 if env.commands is not None else 0)
+        self.action_dim = env.action_dim
+        self.name = name
+
+    def params_in_force(self, obs: np.ndarray) -> np.ndarray:
+        """(N, 4) gait parameters decoded from the observations' normalised entries."""
+        norm = obs[:, self.column : self.column + len(PARAM_NAMES)]
+        return self.lo + 0.5 * (norm + 1.0) * (self.hi - self.lo)
+
+    def batch(self, obs: np.ndarray) -> np.ndarray:
+        """(N, action_dim) float32 actions for raw observations ``obs``."""
+        obs = np.asarray(obs, dtype=float)
+        out = np.zeros((obs.shape[0], self.action_dim), dtype=np.float32)
+        out[:, : len(PARAM_NAMES)] = np.clip((self.target - self.params_in_force(obs)) / self.scales, -1.0, 1.0)
+        return out
+
+
+def load_gait_teacher(path: str | Path, env: EnvConfig) -> GaitTeacher:
+    """:class:`GaitTeacher` of the gait file ``path`` (see :func:`quadctl.gait.load_gait`)."""
+    return GaitTeacher(load_gait(path), env, str(path))
 
 
 def check_teacher_env(kind: str, teacher: EnvConfig, student: EnvConfig) -> None:
@@ -226,6 +343,10 @@ def _student_data(
     return PolicyData(layout, norm, env, weights, source)
 
 
+#: A teacher: anything with ``action_dim`` and ``batch(obs) -> actions`` (a policy or a fixed gait).
+Teacher = TorchPolicy | GaitTeacher
+
+
 @dataclass
 class Labels:
     """One iteration's data: raw observations, the teachers' actions, each sample's kind index."""
@@ -243,16 +364,47 @@ class Labels:
         return np.concatenate(self.obs), np.concatenate(self.actions), np.concatenate(self.kinds)
 
 
-def label(
-    teachers: Mapping[str, TorchPolicy], kinds: tuple[str, ...], kind_ids: np.ndarray, obs: np.ndarray
-) -> np.ndarray:
-    """(N, action_dim) the action of each row's teacher (``kinds[kind_ids[i]]``) on ``obs[i]``."""
-    out = np.empty((obs.shape[0], next(iter(teachers.values())).action_dim), dtype=np.float32)
-    for k, kind in enumerate(kinds):
-        rows = np.flatnonzero(kind_ids == k)
+def label(teachers: Sequence[Teacher], teacher_ids: np.ndarray, obs: np.ndarray) -> np.ndarray:
+    """(N, action_dim) the action of each row's teacher (``teachers[teacher_ids[i]]``) on ``obs[i]``."""
+    out = np.empty((obs.shape[0], teachers[0].action_dim), dtype=np.float32)
+    for t, teacher in enumerate(teachers):
+        rows = np.flatnonzero(teacher_ids == t)
         if rows.size:
-            out[rows] = teachers[kind].batch(obs[rows])
+            out[rows] = teacher.batch(obs[rows])
     return out
+
+
+def teacher_table(
+    teachers: Mapping[str, Teacher],
+    gait_teachers: Mapping[tuple[str, int], Teacher],
+    kinds: tuple[str, ...],
+    max_level: int,
+) -> tuple[list[Teacher], np.ndarray]:
+    """The distinct teachers and a (kinds, max_level + 1) table of indices into them: the kind's
+    teacher at every level, a gait teacher where ``gait_teachers`` has one.
+
+    Raises:
+        ConfigError: a gait teacher for a kind outside the curriculum or a level above its top.
+    """
+    unique: list[Teacher] = []
+    table = np.empty((len(kinds), max_level + 1), dtype=np.int64)
+
+    def index(t: Teacher) -> int:
+        for i, u in enumerate(unique):
+            if u is t:
+                return i
+        unique.append(t)
+        return len(unique) - 1
+
+    for k, kind in enumerate(kinds):
+        table[k, :] = index(teachers[kind])
+    for (kind, level), t in gait_teachers.items():
+        if kind not in kinds or not 0 <= level <= max_level:
+            raise ConfigError(
+                "distill", "gait_teachers", f"{kind} L{level}", f"a kind of {list(kinds)} at a level 0-{max_level}"
+            )
+        table[kinds.index(kind), level] = index(t)
+    return unique, table
 
 
 def fit(
@@ -286,12 +438,14 @@ def distill(
     out_dir: Path,
     source: Mapping[str, Any] | None = None,
     log: Callable[[dict[str, Any]], None] | None = None,
+    gait_teachers: Mapping[tuple[str, int], GaitTeacher] | None = None,
 ) -> list[dict[str, Any]]:
     """Run DAgger; write ``out_dir/iterations/iter_<k>/policy/`` for every iteration.
 
     Args:
         env_config: the student's environment: a terrain curriculum whose kinds all have a teacher.
         teachers: kind -> teacher (their environments checked by :func:`check_teacher_env`).
+        gait_teachers: (kind, level) -> a fixed gait that teaches that level instead (none by default).
         config: the settings.
         out_dir: where the iterations go.
         source: provenance stored in every student's ``source.json`` (teachers, command).
@@ -315,6 +469,7 @@ def distill(
         raise ConfigError("distill", "teachers", sorted(teachers), f"a teacher for every curriculum kind {list(kinds)}")
     for kind in kinds:
         check_teacher_env(kind, teachers[kind].data.env, env_config)
+    unique, table = teacher_table(teachers, gait_teachers or {}, kinds, curriculum.max_level)
     torch.manual_seed(config.seed)
     generator = torch.Generator().manual_seed(config.seed)
     action_dim = env_config.action_dim
@@ -345,7 +500,8 @@ def distill(
             driver = "teachers" if it < config.teacher_iterations or student is None else "student"
             for _ in range(config.steps_per_iteration):
                 kind_ids = np.array([kind_index[t.spec.kind] for t in env.terrains])
-                teacher_actions = label(teachers, kinds, kind_ids, obs)
+                levels = np.array([t.spec.level for t in env.terrains])
+                teacher_actions = label(unique, table[kind_ids, levels], obs)
                 new.add(obs, teacher_actions, kind_ids)
                 actions = teacher_actions if driver == "teachers" else student.batch(obs)
                 obs, _, dones, infos = env.step(actions)
