@@ -12,8 +12,10 @@ import yaml
 from conftest import REPO_ROOT, load_script
 
 from quadctl.envs.batched import BatchedWalkVecEnv
+from quadctl.envs.command_sampling import CommandSampling
 from quadctl.envs.config import EnvConfig
 from quadctl.envs.height_scan import HeightScan
+from quadctl.envs.randomization import Randomization
 from quadctl.errors import ConfigError, UsageError
 from quadctl.fileio import sha256_file
 from quadctl.gait import GaitParams, load_gait
@@ -29,6 +31,7 @@ from quadctl.training.distill import (
     distill,
     gait_teachers_from_suite,
     label,
+    member_teachers,
     teacher_table,
     teachers_from_validation,
 )
@@ -130,9 +133,13 @@ def test_labels_come_from_each_samples_own_teacher():
 GAITS = REPO_ROOT / "gaits" / "search_footholds"
 
 
-def test_a_gait_teacher_steers_the_parameters_to_its_gait_and_holds_them():
+@pytest.mark.parametrize("layout", ["reference", "proprio with commands"])
+def test_a_gait_teacher_steers_the_parameters_to_its_gait_and_holds_them(layout):
     env_config = _env()
+    if layout != "reference":  # the parameters' entries sit after the proprio rows and the command
+        env_config = replace(env_config, observation="proprio", commands=CommandSampling(), reward="tracking")
     gait = load_gait(GAITS / "stairs_down_L5.yaml")
+    target = np.repeat(gait.as_array()[None], 2, 0)
     teacher = GaitTeacher(gait, env_config)
     env = BatchedWalkVecEnv(env_config, 2, 1)
     try:
@@ -141,12 +148,33 @@ def test_a_gait_teacher_steers_the_parameters_to_its_gait_and_holds_them():
         start = env.controller.params.copy()
         np.testing.assert_allclose(teacher.params_in_force(obs), start, atol=1e-12)  # read back from obs
         assert np.abs(start - gait.as_array()).max() > 0.01
+        exact = 0
         for _ in range(30):
             actions = teacher.batch(obs)
             assert (actions[:, 4:] == 0).all() and (np.abs(actions) <= 1).all()  # no foot residuals
+            unclipped = np.abs(actions[:, :4]) < 1.0
             obs, *_ = env.step(actions)
-        np.testing.assert_allclose(env.controller.params, np.repeat(gait.as_array()[None], 2, 0), atol=1e-9)
+            # an entry inside +-1 is the whole remaining step: the parameter lands on the gait's
+            np.testing.assert_allclose(env.controller.params[unclipped], target[unclipped], rtol=0, atol=1e-6)
+            exact += int(unclipped.sum())
+        assert exact > 8
+        np.testing.assert_allclose(env.controller.params, target, atol=1e-9)
         assert np.abs(teacher.batch(obs)[:, :4]).max() < 1e-6  # there: it holds them
+    finally:
+        env.close()
+
+
+def test_each_environment_is_labelled_by_the_teacher_of_its_kind_and_level():
+    env = BatchedWalkVecEnv(_env(), 8, 1)
+    try:
+        env.seed(3)
+        env.reset()
+        table = np.arange(5 * 6).reshape(5, 6)  # a distinct teacher index per (kind, level)
+        kind_ids, teacher_ids = member_teachers(env, KINDS, table)
+        specs = [t.spec for t in env.terrains]
+        assert kind_ids.tolist() == [KINDS.index(s.kind) for s in specs]
+        assert teacher_ids.tolist() == [6 * KINDS.index(s.kind) + s.level for s in specs]
+        assert len({s.level for s in specs}) > 1 and len({s.kind for s in specs}) > 1  # the lookup is exercised
     finally:
         env.close()
 
@@ -159,13 +187,18 @@ def test_a_gait_teacher_refuses_what_the_action_cannot_reach():
         GaitTeacher(GaitParams(duty_factor=0.6), env_config)
     with pytest.raises(ConfigError, match="delta"):
         GaitTeacher(GaitParams(), replace(env_config, param_action="offset"))
+    with pytest.raises(ConfigError, match=r"cycle_time in \[0.24, 0.8\]"):
+        GaitTeacher(GaitParams(cycle_time=0.9), env_config)
+    late = replace(env_config, randomization=Randomization(latency_steps=(1, 2)))
+    with pytest.raises(ConfigError, match="latency_steps"):
+        GaitTeacher(GaitParams(), late)
 
 
 def _cell(controller: str, kind: str, level: int, falls: int, distance: float) -> dict:
     return {"controller": controller, "kind": kind, "level": level, "falls": falls, "distance_mean": distance}
 
 
-def test_gait_teachers_take_the_levels_where_the_gait_wins_by_the_rule():
+def test_gait_teachers_take_the_levels_where_the_gait_wins_by_the_rule(tmp_path):
     teachers = {"stairs_down": str(FALL4), "blocks": str(SEED1)}
     record = {
         "split": "validation",
@@ -177,7 +210,7 @@ def test_gait_teachers_take_the_levels_where_the_gait_wins_by_the_rule():
             _cell(FOOTHOLD_ROW, "stairs_down", 5, 0, 3.0),  # fewer falls wins though it walks less
             _cell("seed 1", "blocks", 2, 0, 9.0),
             _cell(FOOTHOLD_ROW, "blocks", 2, 0, 9.5),  # same falls, farther
-            _cell("seed 1", "stairs_down", 3, 0, 1.0),  # not the kind's teacher: ignored
+            _cell("seed 1", "stairs_down", 3, 0, 20.0),  # not the kind's teacher: ignored (it would beat the gait)
             _cell(FOOTHOLD_ROW, "stairs_down", 3, 0, 9.0),
             _cell("fall x4", "stairs_down", 3, 1, 8.0),
         ],
@@ -187,8 +220,17 @@ def test_gait_teachers_take_the_levels_where_the_gait_wins_by_the_rule():
                    ("stairs_down", 3): str(GAITS / "stairs_down_L3.yaml")}  # fmt: skip
     with pytest.raises(ConfigError, match="validation"):
         gait_teachers_from_suite(dict(record, split="test"), teachers, GAITS)
-    with pytest.raises(ConfigError, match="rows of the teacher"):
+    with pytest.raises(ConfigError, match="rows of"):
         gait_teachers_from_suite(record, {"bumps": str(SUITE)}, GAITS)
+    with pytest.raises(ConfigError, match="rows of"):  # a teacher with no rows on its own kind
+        gait_teachers_from_suite(record, {"slopes": str(SEED1)}, GAITS)
+    with pytest.raises(ConfigError, match="gait file"):
+        gait_teachers_from_suite(record, teachers, tmp_path)
+    twice = dict(record, policies={**record["policies"], "again": str(FALL4)})
+    with pytest.raises(ConfigError, match="each policy once"):
+        gait_teachers_from_suite(twice, teachers, GAITS)
+    with pytest.raises(ConfigError, match="one row per"):
+        gait_teachers_from_suite(dict(record, rows=[*record["rows"], record["rows"][0]]), teachers, GAITS)
     unique, table = teacher_table(
         {k: load_torch_policy(Path(v) / "policy") for k, v in teachers.items()},
         {cell: GaitTeacher(load_gait(path), _env()) for cell, path in got.items()},

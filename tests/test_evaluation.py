@@ -199,3 +199,27 @@ def test_suite_rows_run_on_the_split_and_seeds_asked_for():
     assert [s.terrain_seed for s in job.specs] == [10_100, 10_101, 10_102]
     assert [s.reset_seed for s in job.specs] == [5100, 5101, 5102]
     assert job.env["terrain"]["seeds"] == {"start": 10_100, "count": 3}
+
+
+def test_evaluate_suite_passes_the_split_and_seeds_through_and_records_them(tmp_path):
+    import json
+
+    from conftest import load_script
+
+    script = load_script("training/evaluate_suite.py")
+    out = tmp_path / "v.json"
+    common = [
+        "--model", "none", "--no-footholds", "--kinds", "blocks", "--levels", "4", "--trials", "2", "--seconds", "3",
+        "--suite-table", str(tmp_path / "v.md"), "--suite-plot", str(tmp_path / "v.png"),
+    ]  # fmt: skip
+    argv = [*common, "--split", "validation", "--seed-offset", "100", "--reset-seed-start", "5100"]
+    assert script.main([*argv, "--suite-json", str(out)]) == 0
+    record = json.loads(out.read_text())
+    assert (record["split"], record["seed_offset"], record["reset_seed_start"]) == ("validation", 100, 5100)
+    test = tmp_path / "t.json"
+    assert script.main([*common, "--suite-json", str(test)]) == 0
+    default = json.loads(test.read_text())
+    assert (default["split"], default["seed_offset"], default["reset_seed_start"]) == ("test", 0, 1000)
+    # other terrains and starts: the tuned gait's trials differ
+    tuned = [next(r for r in rec["rows"] if r["controller"] == "Tuned fixed gait") for rec in (record, default)]
+    assert tuned[0]["distance_mean"] != tuned[1]["distance_mean"]

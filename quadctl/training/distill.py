@@ -176,18 +176,23 @@ class DistillFile:
             for key in ("from", "gaits"):
                 if key not in gspec:
                     raise ConfigError("distill file", f"gait_teachers.{key}", None, "a path (required)")
-            record = read_json_file(Path(require_str("distill file", "gait_teachers.from", gspec["from"], "a path")))
+            source = require_str("distill file", "gait_teachers.from", gspec["from"], "a path")
+            record = read_json_file(Path(source), "gait_teachers.from")
             gaits = Path(require_str("distill file", "gait_teachers.gaits", gspec["gaits"], "a directory"))
             gait_teachers = gait_teachers_from_suite(record, teachers, gaits)
         return cls(env, teachers, DistillConfig.from_dict(data.get("distill", {})), gait_teachers)
 
 
-def read_json_file(path: Path) -> Any:
-    """A JSON file's content (:class:`ConfigError` naming the file if it is missing or not JSON)."""
+def read_json_file(path: Path, field_name: str = "teachers.from") -> dict[str, Any]:
+    """A JSON record with ``rows`` (:class:`ConfigError` naming ``field_name`` and the file if it is
+    missing, not JSON, or not a mapping with a list of rows)."""
     try:
-        return json.loads(Path(path).read_text())
+        data = json.loads(Path(path).read_text())
     except (OSError, ValueError) as exc:
-        raise ConfigError("distill file", "from", str(path), f"a readable JSON record ({exc})") from exc
+        raise ConfigError("distill file", field_name, str(path), f"a readable JSON record ({exc})") from exc
+    if not isinstance(data, dict) or not isinstance(data.get("rows"), list):
+        raise ConfigError("distill file", field_name, str(path), "a JSON mapping with a list of rows")
+    return data
 
 
 def gait_teachers_from_suite(
@@ -210,16 +215,24 @@ def gait_teachers_from_suite(
             record.get("split"),
             "an evaluate_suite.py record run with --split validation",
         )
-    label_of = {_home(v): k for k, v in record.get("policies", {}).items()}
-    cells: dict[tuple[str, str, int], Mapping[str, Any]] = {
-        (r["controller"], r["kind"], int(r["level"])): r for r in record["rows"]
-    }
+    label_of: dict[Path, str] = {}
+    for label, path in record.get("policies", {}).items():
+        if label_of.setdefault(_home(path), label) != label:
+            raise ConfigError("distill", "gait_teachers.from", path, "a record that lists each policy once")
+    cells: dict[tuple[str, str, int], Mapping[str, Any]] = {}
+    for r in record["rows"]:
+        key = (r["controller"], r["kind"], int(r["level"]))
+        if key in cells:
+            raise ConfigError(
+                "distill", "gait_teachers.from", key, "a record with one row per controller, kind and level"
+            )
+        cells[key] = r
     out: dict[tuple[str, int], str] = {}
     for kind, home in teachers.items():
         label = label_of.get(_home(home))
-        if label is None:
-            raise ConfigError("distill", "gait_teachers.from", kind, f"a record with rows of the teacher {home}")
         levels = sorted(lv for c, k, lv in cells if c == label and k == kind)
+        if label is None or not levels:
+            raise ConfigError("distill", "gait_teachers.from", kind, f"a record with rows of {home} on {kind}")
         for level in levels:
             gait = cells.get((row, kind, level))
             if gait is None or rank_key(gait) >= rank_key(cells[(label, kind, level)]):
@@ -254,6 +267,11 @@ class GaitTeacher:
                 owner, f"{name}: env", f"adapted {env.adapted_params}, param_action {env.param_action!r}",
                 f"every gait parameter {PARAM_NAMES} adapted by per-step deltas ('delta')",
             )  # fmt: skip
+        if env.randomization is not None and env.randomization.latency_steps != (0, 0):
+            raise ConfigError(
+                owner, f"{name}: env.randomization.latency_steps", env.randomization.latency_steps,
+                "(0, 0): the label is a function of the observation, which does not show the actions in flight",
+            )  # fmt: skip
         scaling = robot_scaling(env, env_robot(env, None, owner))
         ranges = scaling.ranges
         nominal = env.gait if env.gait is not None else ranges.defaults()
@@ -265,9 +283,13 @@ class GaitTeacher:
         self.lo = np.array([getattr(ranges, p).min for p in PARAM_NAMES])
         self.hi = np.array([getattr(ranges, p).max for p in PARAM_NAMES])
         self.target = gait.as_array()[: len(PARAM_NAMES)]
-        outside = [p for p, v, a, b in zip(PARAM_NAMES, self.target, self.lo, self.hi, strict=True) if not a <= v <= b]
+        bounds = zip(PARAM_NAMES, self.target, self.lo, self.hi, strict=True)
+        outside = [(p, v, a, b) for p, v, a, b in bounds if not a <= v <= b]
         if outside:
-            raise ConfigError(owner, f"{name}: {', '.join(outside)}", self.target.tolist(), "inside the gait ranges")
+            raise ConfigError(
+                owner, f"{name}: {', '.join(p for p, *_ in outside)}", [v for _, v, *_ in outside],
+                "inside the gait ranges: " + ", ".join(f"{p} in [{a:g}, {b:g}]" for p, _, a, b in outside),
+            )  # fmt: skip
         self.scales = np.array([scaling.delta_scales[p] for p in PARAM_NAMES])
         self.column = LAYOUT_DIMS[env.observation] + (3 if env.commands is not None else 0)
         self.action_dim = env.action_dim
@@ -407,6 +429,14 @@ def teacher_table(
     return unique, table
 
 
+def member_teachers(env: BatchedWalkVecEnv, kinds: tuple[str, ...], table: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(N,) each environment's kind index (into ``kinds``) and teacher index (into the teachers of
+    :func:`teacher_table`), from the kind and level of the episode it walks now."""
+    specs = [t.spec for t in env.terrains]
+    kind_ids = np.array([kinds.index(s.kind) for s in specs])
+    return kind_ids, table[kind_ids, np.array([s.level for s in specs])]
+
+
 def fit(
     actor: Actor,
     optimizer: torch.optim.Optimizer,
@@ -490,7 +520,6 @@ def distill(
     norm: Normalization | None = None
     student: TorchPolicy | None = None
     rows: list[dict[str, Any]] = []
-    kind_index = {k: i for i, k in enumerate(kinds)}
     sim_seconds = 0.0
     try:
         for it in range(config.iterations):
@@ -499,9 +528,8 @@ def distill(
             ended = falls = 0
             driver = "teachers" if it < config.teacher_iterations or student is None else "student"
             for _ in range(config.steps_per_iteration):
-                kind_ids = np.array([kind_index[t.spec.kind] for t in env.terrains])
-                levels = np.array([t.spec.level for t in env.terrains])
-                teacher_actions = label(unique, table[kind_ids, levels], obs)
+                kind_ids, teacher_ids = member_teachers(env, kinds, table)
+                teacher_actions = label(unique, teacher_ids, obs)
                 new.add(obs, teacher_actions, kind_ids)
                 actions = teacher_actions if driver == "teachers" else student.batch(obs)
                 obs, _, dones, infos = env.step(actions)
