@@ -10,9 +10,10 @@ the teacher-student schemes of legged locomotion distil the same way):
 
 1. ``n_envs`` environments of the training curriculum (:class:`BatchedWalkVecEnv`) are stepped for
    ``steps_per_iteration`` policy steps. Each observation is labelled with the deterministic action
-   of the teacher of the kind its environment walks on. In the first ``teacher_iterations`` the
-   teachers drive; in every later one the student drives, so the data covers the states the
-   student itself reaches.
+   of the teacher of the kind and level its environment walks on: the kind's policy, or a fixed
+   gait (:class:`GaitTeacher`) on the levels where it beats that policy on validation trials. In
+   the first ``teacher_iterations`` the teachers drive; in every later one the student drives, so
+   the data covers the states the student itself reaches.
 2. The student (an MLP of the actor's layout, :class:`~quadctl.policy_format.actor.Actor`) is fitted
    to all labels collected so far (mean squared error on the action): ``gradient_steps`` Adam
    steps per iteration on batches drawn uniformly from them, continuing from its last weights.
