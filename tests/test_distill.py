@@ -356,3 +356,20 @@ def test_the_shipped_students_are_their_recipes_picks(recipe, name, seed, monkey
     assert selection["ranked"][0] == best["policy"]
     run = recipe.stem + (f"_seed{seed}" if seed else "")
     assert best["policy"] == f"runs/{run}/iterations/iter_{data.source['iteration']:03d}"
+
+
+def test_distill_script_records_its_gait_teachers(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO_ROOT)  # the recipe's paths are relative to the repository
+    data = yaml.safe_load(GAITS_RECIPE.read_text())
+    data["distill"] = {**TINY.to_dict(), "iterations": 1, "gradient_steps": 5}
+    config = tmp_path / "tiny_gaits.yaml"
+    config.write_text(yaml.safe_dump(data))
+    script = load_script("training/distill.py")
+    assert script.main.__wrapped__(["--config", str(config), "--name", "g", "--runs-dir", str(tmp_path)]) == 0
+    record = json.loads((tmp_path / "g" / "distill.json").read_text())
+    expected = {
+        f"{kind} L{level}": {"gait": path, "sha256": sha256_file(REPO_ROOT / path)}
+        for (kind, level), path in DistillFile.read(GAITS_RECIPE).gait_teachers.items()
+    }
+    assert len(expected) == 9 and record["gait_teachers"] == expected
+    assert load_policy(tmp_path / "g").data.source["gait_teachers"] == expected

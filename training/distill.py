@@ -70,11 +70,10 @@ def main(argv: list[str] | None = None) -> int:
     )  # fmt: skip
     config_text = yaml_dump(train_config.to_dict())
     source = {"distilled_from": digests, "command": command_line()}
-    if gait_digests:
-        source["gait_teachers"] = gait_digests
     out.mkdir(parents=True)
     print(f"teachers: {', '.join(f'{k} {v}' for k, v in spec.teachers.items())}", flush=True)
     if gait_digests:
+        source["gait_teachers"] = gait_digests
         cells = ", ".join(f"{k} {v['gait']}" for k, v in gait_digests.items())
         print(f"gait teachers: {cells}", flush=True)
     started = time.perf_counter()
