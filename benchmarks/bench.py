@@ -36,6 +36,9 @@ Training throughput (section ``training``), side by side in one run:
     ppo_steps_per_s_batched   the adaptive_batched preset: BatchedWalkVecEnv (128 environments,
                               physics on every core), the same samples per update
     ppo_batched_speedup       ppo_steps_per_s_batched / ppo_steps_per_s_dummy
+    ppo_steps_per_s_batched_fixed_threads  the batched preset with torch's update threads (2 here)
+                              kept while collecting too, instead of one (the reference)
+    ppo_rollout_threads_gain  ppo_steps_per_s_batched / ppo_steps_per_s_batched_fixed_threads
     batched_sim_s_per_wall_s  BatchedWalkVecEnv (128 environments, 2 threads) under actions drawn
                               as PPO's initial policy draws them (N(0, 0.61), clipped), rough world
     batched_raw_sim_s_per_wall_s  raw mj_step on one core replaying the controls the batched
@@ -263,27 +266,31 @@ def batched_vs_raw(
     return batched, raw, in_controller[0] / wall
 
 
-def ppo_speed(preset: str, steps: int, **overrides) -> float:
+def ppo_speed(preset: str, steps: int, fixed_threads: bool = False, **overrides) -> float:
     """PPO environment steps per second of a training preset (updates included), after one
-    rollout and update that are not timed."""
+    rollout and update that are not timed; torch's threads per phase as a training run sets them
+    (``quadctl.training.loop.torch_threads``), or with ``fixed_threads`` the update's threads
+    throughout (the reference of ``ppo_steps_per_s_batched_fixed_threads``)."""
     import tempfile
 
     import torch
     from stable_baselines3.common.vec_env import VecNormalize
 
     from quadctl.training import load_config
-    from quadctl.training.loop import build_vec_env, new_model, run_threads
+    from quadctl.training.loop import build_vec_env, new_model, ppo_callbacks, torch_threads
 
     config = load_config(preset).with_overrides(**overrides)
-    torch.set_num_threads(run_threads(config) if config.vec_env == "batched" else 1)
+    rollout, update = torch_threads(config)
+    torch.set_num_threads(update if fixed_threads else rollout)
     venv = VecNormalize(build_vec_env(config), gamma=config.gamma, clip_obs=10.0)
     with tempfile.TemporaryDirectory() as tmp:
         model = new_model(config, venv, Path(tmp))
         model.tensorboard_log = None
         per_rollout = config.n_envs * config.n_steps
-        model.learn(per_rollout)
+        callback = None if fixed_threads else ppo_callbacks(config)
+        model.learn(per_rollout, callback=callback)
         t = time.perf_counter()
-        model.learn(steps, reset_num_timesteps=False)
+        model.learn(steps, reset_num_timesteps=False, callback=callback)
         wall = time.perf_counter() - t
     venv.close()
     return (model.num_timesteps - per_rollout) / wall
@@ -374,6 +381,7 @@ def main(argv: list[str] | None = None) -> int:
             dummy = ppo_speed("adaptive", args.ppo_steps, vec_env="dummy")
             subproc = ppo_speed("adaptive", args.ppo_steps, vec_env="subproc")
             batched = ppo_speed("adaptive_batched", args.ppo_steps * 2)
+            batched_fixed = ppo_speed("adaptive_batched", args.ppo_steps * 2, fixed_threads=True)
             ratios = {}
             for actions in ("ppo", "uniform", "zero"):
                 ratios[actions] = batched_vs_raw(128, actions, seed=r)
@@ -382,6 +390,8 @@ def main(argv: list[str] | None = None) -> int:
                 ppo_steps_per_s_subproc=subproc,
                 ppo_steps_per_s_batched=batched,
                 ppo_batched_speedup=batched / dummy,
+                ppo_steps_per_s_batched_fixed_threads=batched_fixed,
+                ppo_rollout_threads_gain=batched / batched_fixed,
                 batched_sim_s_per_wall_s=ratios["ppo"][0],
                 batched_raw_sim_s_per_wall_s=ratios["ppo"][1],
                 batched_vs_raw_ratio=ratios["ppo"][0] / ratios["ppo"][1],

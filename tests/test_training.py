@@ -541,6 +541,39 @@ def test_tiny_run_on_the_batched_environment_writes_a_run_and_resumes(tmp_path):
     assert summary["env_steps"] == 2560
 
 
+def test_torch_runs_on_one_thread_while_the_batched_environment_steps_and_on_the_runs_threads_for_updates(
+    tmp_path, monkeypatch
+):
+    import torch
+    from stable_baselines3 import PPO
+
+    from quadctl.envs.batched import BatchedWalkVecEnv
+
+    seen = {"step": set(), "train": set()}
+    step_wait, ppo_train = BatchedWalkVecEnv.step_wait, PPO.train
+
+    def counted_step_wait(self):
+        seen["step"].add(torch.get_num_threads())
+        return step_wait(self)
+
+    def counted_train(self):
+        seen["train"].add(torch.get_num_threads())
+        return ppo_train(self)
+
+    monkeypatch.setattr(BatchedWalkVecEnv, "step_wait", counted_step_wait)
+    monkeypatch.setattr(PPO, "train", counted_train)
+    before = torch.get_num_threads()
+    try:
+        config = TrainConfig(**{**TINY, "vec_env": "batched", "n_envs": 4, "n_steps": 128, "threads": 2})
+        train(config.with_overrides(total_timesteps=1024), tmp_path / "batched", progress_bar=False)
+        assert seen == {"step": {1}, "train": {2}}
+        seen = {"step": set(), "train": set()}
+        train(TrainConfig(**{**TINY, "total_timesteps": 1024}), tmp_path / "dummy", progress_bar=False)
+        assert seen["train"] == {1}  # DummyVecEnv: one thread throughout
+    finally:
+        torch.set_num_threads(before)
+
+
 @pytest.mark.parametrize(
     ("content", "message"),
     [

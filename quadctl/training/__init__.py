@@ -6,7 +6,7 @@ module                          what it holds
 ``quadctl.training.config``     :class:`TrainConfig`, the presets (``presets/*.yaml``)
 ``quadctl.training.checkpoints`` writing, verifying and finding checkpoints; model loading
 ``quadctl.training.policies``   :class:`LoadedPolicy`, :func:`load_policy` (policy + its env)
-``quadctl.training.callbacks``  the run's SB3 callback (curve, validation, checkpoints)
+``quadctl.training.callbacks``  the run's SB3 callbacks (curve, validation, checkpoints; torch threads per phase)
 ``quadctl.training.records``    run records: versions, command line, curve, session log
 ``quadctl.training.loop``       :func:`train`, the training VecEnv
 ``quadctl.training.distill``    DAgger: per-kind teachers distilled into one student

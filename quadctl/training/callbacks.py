@@ -1,5 +1,5 @@
-"""The training run's stable-baselines3 callback: learning curve, validation evaluation and
-checkpoints, scheduled by environment steps."""
+"""The training run's stable-baselines3 callbacks: learning curve, validation evaluation and
+checkpoints, scheduled by environment steps; torch's threads per phase of PPO."""
 
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ from quadctl.fileio import write_json_atomic
 from quadctl.training.checkpoints import save_checkpoint
 from quadctl.training.config import TrainConfig
 from quadctl.training.records import CurveRow, RunState, SessionLog, read_sessions, sessions_summary, write_curve
+from quadctl.validation import require_int
 
 
 def validation_row(config: TrainConfig, policy) -> tuple[float, float, float]:
@@ -61,6 +62,36 @@ def run_timing(run_dir: Path, state: RunState, session: SessionLog, env_steps: i
         "sessions": summary["sessions"],
         "curve": state.curve,
     }
+
+
+class TorchThreads(BaseCallback):
+    """Torch's CPU threads per phase of PPO: ``rollout`` while the rollout is collected (a policy
+    forward per environment step, beside the environment's own physics threads), ``update`` for
+    the gradient updates that follow it.
+
+    Torch's OpenMP worker threads spin for a while after each parallel region before they sleep,
+    so a multi-threaded forward between environment steps keeps a core busy that the batched
+    environment's physics threads need (``benchmarks/bench.py``: PPO of the batched preset with
+    two torch threads throughout against one while collecting).
+    """
+
+    def __init__(self, rollout: int, update: int) -> None:
+        super().__init__()
+        self.rollout = require_int("TorchThreads", "rollout", rollout, 1)
+        self.update = require_int("TorchThreads", "update", update, 1)
+
+    def _on_rollout_start(self) -> None:
+        import torch
+
+        torch.set_num_threads(self.rollout)
+
+    def _on_rollout_end(self) -> None:
+        import torch
+
+        torch.set_num_threads(self.update)
+
+    def _on_step(self) -> bool:
+        return True
 
 
 class RunCallback(BaseCallback):

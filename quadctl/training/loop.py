@@ -33,7 +33,7 @@ from quadctl.errors import CheckpointError, ConfigError, RunCompleteError
 from quadctl.fileio import atomic_path, write_json_atomic, write_text_atomic
 from quadctl.policy_format import POLICY_DIR, write_policy_dir
 from quadctl.policy_format.sb3 import policy_data_from_sb3, source_versions
-from quadctl.training.callbacks import RunCallback, run_timing
+from quadctl.training.callbacks import RunCallback, TorchThreads, run_timing
 from quadctl.training.checkpoints import (
     latest_checkpoint,
     list_checkpoints,
@@ -76,6 +76,23 @@ def _env_factory(config: TrainConfig, rank: int) -> Callable[[], Any]:
 def run_threads(config: TrainConfig) -> int:
     """CPU threads the run uses (``config.threads``, else every CPU)."""
     return config.threads if config.threads is not None else (os.cpu_count() or 1)
+
+
+def torch_threads(config: TrainConfig) -> tuple[int, int]:
+    """Torch's threads (while collecting rollouts, during the updates): one beside
+    DummyVecEnv/SubprocVecEnv (the measured best); with the batched environment one while it
+    steps (its physics threads hold the cores) and the run's threads for the updates, when the
+    physics threads are idle (:class:`~quadctl.training.callbacks.TorchThreads`)."""
+    return (1, run_threads(config)) if config.vec_env == "batched" else (1, 1)
+
+
+def ppo_callbacks(config: TrainConfig, *first: Any) -> Any:
+    """SB3's callback list of a run: ``first`` (in order), then :class:`TorchThreads` per
+    :func:`torch_threads` (last, so that a validation evaluation at a rollout's end still runs on
+    the rollout's threads)."""
+    from stable_baselines3.common.callbacks import CallbackList
+
+    return CallbackList([*first, TorchThreads(*torch_threads(config))])
 
 
 def build_vec_env(config: TrainConfig) -> Any:
@@ -227,9 +244,7 @@ def train(
     from stable_baselines3.common.vec_env import VecNormalize
 
     started_at = time.time() if started_at is None else float(started_at)
-    # One torch thread beside DummyVecEnv/SubprocVecEnv (the measured best); the batched env's
-    # physics threads never run while torch does, so there torch gets them for its updates.
-    torch.set_num_threads(run_threads(config) if config.vec_env == "batched" else 1)
+    torch.set_num_threads(torch_threads(config)[0])  # the callback switches them per phase
     run_dir = Path(run_dir)
     if resume:
         if not run_dir.is_dir():
@@ -265,7 +280,7 @@ def train(
     )
     complete = False
     try:
-        callback = RunCallback(config, run_dir, state, session)
+        callback = ppo_callbacks(config, RunCallback(config, run_dir, state, session))
         remaining = config.total_timesteps - model.num_timesteps
         if remaining > 0:
             model.learn(
