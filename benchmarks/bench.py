@@ -36,8 +36,8 @@ Training throughput (section ``training``), side by side in one run:
     ppo_steps_per_s_batched   the adaptive_batched preset: BatchedWalkVecEnv (128 environments,
                               physics on every core), the same samples per update
     ppo_batched_speedup       ppo_steps_per_s_batched / ppo_steps_per_s_dummy
-    ppo_steps_per_s_batched_fixed_threads  the batched preset with torch's update threads (2 here)
-                              kept while collecting too, instead of one (the reference)
+    ppo_steps_per_s_batched_fixed_threads  the batched preset with torch's update threads (every
+                              CPU) kept while collecting too, instead of one (the reference)
     ppo_rollout_threads_gain  ppo_steps_per_s_batched / ppo_steps_per_s_batched_fixed_threads
     batched_sim_s_per_wall_s  BatchedWalkVecEnv (128 environments, 2 threads) under actions drawn
                               as PPO's initial policy draws them (N(0, 0.61), clipped), rough world
