@@ -280,8 +280,7 @@ def ppo_speed(preset: str, steps: int, fixed_threads: bool = False, **overrides)
     from quadctl.training.loop import build_vec_env, new_model, ppo_callbacks, torch_threads
 
     config = load_config(preset).with_overrides(**overrides)
-    rollout, update = torch_threads(config)
-    torch.set_num_threads(update if fixed_threads else rollout)
+    torch.set_num_threads(torch_threads(config)[1])  # as train(): the model is built on the update's threads
     venv = VecNormalize(build_vec_env(config), gamma=config.gamma, clip_obs=10.0)
     with tempfile.TemporaryDirectory() as tmp:
         model = new_model(config, venv, Path(tmp))

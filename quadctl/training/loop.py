@@ -244,7 +244,10 @@ def train(
     from stable_baselines3.common.vec_env import VecNormalize
 
     started_at = time.time() if started_at is None else float(started_at)
-    torch.set_num_threads(torch_threads(config)[0])  # the callback switches them per phase
+    # The model is built (its orthogonal initialisation's QR gives other bits on another thread
+    # count) and updated on the update's threads; the callback switches to the rollout's while
+    # collecting.
+    torch.set_num_threads(torch_threads(config)[1])
     run_dir = Path(run_dir)
     if resume:
         if not run_dir.is_dir():
