@@ -574,6 +574,34 @@ def test_torch_runs_on_one_thread_while_the_batched_environment_steps_and_on_the
         torch.set_num_threads(before)
 
 
+@pytest.mark.slow
+def test_one_torch_thread_while_collecting_leaves_a_batched_run_bitwise_unchanged(tmp_path, monkeypatch):
+    """The rollout's thread count changes no bit of a run with the batched preset's 128 environments
+    (torch's forwards of 128 observations give the same bits on 1 and 2 threads; the model is built
+    and updated on the run's threads either way). Slow: two runs of 128 environments."""
+    import torch
+
+    import quadctl.training.loop as loop
+    from quadctl.policy_format import read_policy_dir
+
+    config = load_config("adaptive_batched").with_overrides(
+        total_timesteps=2048, n_steps=4, checkpoint_every=1024, eval_every=1024, eval_terrain_seeds=(10_000,),
+        eval_seconds=1.0, threads=2,
+    )  # fmt: skip
+    before = torch.get_num_threads()
+    try:
+        train(config, tmp_path / "phases", progress_bar=False)
+        monkeypatch.setattr(loop, "torch_threads", lambda c: (2, 2))  # 0.16.0: two threads throughout
+        train(config, tmp_path / "fixed", progress_bar=False)
+    finally:
+        torch.set_num_threads(before)
+    phases = read_policy_dir(tmp_path / "phases" / "policy").weights
+    fixed = read_policy_dir(tmp_path / "fixed" / "policy").weights
+    assert phases.keys() == fixed.keys()
+    for name, w in phases.items():
+        np.testing.assert_array_equal(w, fixed[name])
+
+
 @pytest.mark.parametrize(
     ("content", "message"),
     [
