@@ -103,6 +103,11 @@ def run(args: argparse.Namespace) -> int:
             taken = [*gaits, *policies]
             raise UsageError(f"--extra-model {name}={path}: the label is taken; taken labels: {taken}")
         policies[name] = load_policy(path)
+    trial_seeds = {
+        "split": getattr(args, "split", "test"),
+        "seed_offset": getattr(args, "seed_offset", 0),
+        "reset_seed_start": getattr(args, "reset_seed_start", RESET_SEED_START),
+    }
     rows, missing = run_suite(
         args.kinds,
         args.levels,
@@ -112,18 +117,14 @@ def run(args: argparse.Namespace) -> int:
         policies,
         make_executor(args.ray, args.workers),
         footholds,
-        getattr(args, "split", "test"),
-        getattr(args, "seed_offset", 0),
-        getattr(args, "reset_seed_start", RESET_SEED_START),
+        **trial_seeds,
     )
     meta = {
         "trials": args.trials,
         "seconds": args.seconds,
         "kinds": args.kinds,
         "levels": args.levels,
-        "split": getattr(args, "split", "test"),
-        "seed_offset": getattr(args, "seed_offset", 0),
-        "reset_seed_start": getattr(args, "reset_seed_start", RESET_SEED_START),
+        **trial_seeds,
         "policies": {name: str(p.directory) for name, p in policies.items()},
     }
     table = write_report(rows, missing, meta, args.suite_json, args.suite_table, args.suite_plot)
