@@ -25,7 +25,9 @@ statistics (there is no per-environment ``Monitor``).
 
 ``mujoco.rollout`` was measured as the alternative for the physics: it copies every state in
 and out and cannot reuse the sensor read's forward pass, and was slower than the thread pool on
-this workload (``benchmarks/bench.py`` reports the thread pool's scaling).
+this workload (``benchmarks/bench.py`` reports the thread pool's scaling). Two worker processes
+of one-thread batched environments, each half of the members, stepped up to 7 % faster alone
+and trained slower inside PPO (README, Benchmarks); they are not used.
 """
 
 from __future__ import annotations
