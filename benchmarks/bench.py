@@ -4,7 +4,7 @@ Every figure is the median of ``--repeats`` runs, and the speeds are also given 
 a reference measured in the same process (the closed-form IK, raw ``mj_step`` replaying the same
 controls on the same world), because the machines are shared and noisy.
 
-    python benchmarks/bench.py [--repeats 7] [--sections ik,env,training,suite,deploy]
+    python benchmarks/bench.py [--repeats 7] [--sections ik,env,training,suite,terrain,deploy]
                                [--json benchmarks/results/bench.json]
 
 Figures:
@@ -56,6 +56,12 @@ footholds, the five-kind curriculum, 20 s episodes):
                               threads) under PPO's initial actions, curriculum resets included
     suite_batched_raw_sim_s_per_wall_s  raw mj_step on one core replaying its controls
     suite_batched_vs_raw_ratio  their ratio
+
+Terrain generation (section ``terrain``): the time to generate one heightfield, uncached, median of
+5 seeds per repeat (each repeat other seeds):
+    terrain_ms_<kind>         each kind of the suite at level 3 on the rough world's extent (14 m x
+                              3 m, 121 x 561 points)
+    suite_terrain_ms_<kind>   the same on the suite's course (36 m x 5 m, 201 x 1441 points)
 
 The robot runner (section ``deploy``; ``benchmarks/deploy_bench.py`` measures the same for any
 policy, with its import of torch checked):
@@ -266,6 +272,30 @@ def batched_vs_raw(
     return batched, raw, in_controller[0] / wall
 
 
+def terrain_speed(repeat: int, fields: int = 5) -> dict[str, float]:
+    """Milliseconds to generate one field of each kind (level 3), uncached, on the rough world's
+    extent and on the suite's course: the median of ``fields`` seeds, other seeds each repeat."""
+    from quadctl.suite import suite_terrain
+    from quadctl.terrain import KINDS, TerrainSpec, generate_terrain
+
+    generate = generate_terrain.__wrapped__  # not the cache
+    seeds = range(repeat * fields, (repeat + 1) * fields)
+    out = {}
+    for kind in KINDS:
+        specs = {
+            f"terrain_ms_{kind}": [TerrainSpec(kind=kind, level=3, seed=seed) for seed in seeds],
+            f"suite_terrain_ms_{kind}": [suite_terrain(kind, 3, (seed,)).spec(seed) for seed in seeds],
+        }
+        for key, of_key in specs.items():
+            times = []
+            for spec in of_key:
+                t = time.perf_counter()
+                generate(spec)
+                times.append(time.perf_counter() - t)
+            out[key] = 1e3 * statistics.median(times)
+    return out
+
+
 def ppo_speed(preset: str, steps: int, fixed_threads: bool = False, **overrides) -> float:
     """PPO environment steps per second of a training preset (updates included), after one
     rollout and update that are not timed; torch's threads per phase as a training run sets them
@@ -295,7 +325,7 @@ def ppo_speed(preset: str, steps: int, fixed_threads: bool = False, **overrides)
     return (model.num_timesteps - per_rollout) / wall
 
 
-SECTIONS = ("ik", "env", "training", "suite", "deploy")
+SECTIONS = ("ik", "env", "training", "suite", "terrain", "deploy")
 #: The environment of the suite section: the footholds policy's training recipe.
 SUITE_CONFIG = Path("training/experiments/curriculum_perceptive_z_fall_footholds.yaml")
 REPO = Path(__file__).resolve().parent.parent
@@ -405,6 +435,8 @@ def main(argv: list[str] | None = None) -> int:
                 suite_batched_raw_sim_s_per_wall_s=raw_b,
                 suite_batched_vs_raw_ratio=b / raw_b,
             )
+        if "terrain" in sections:
+            record(**terrain_speed(r))
         print(
             f"repeat {r + 1}/{args.repeats}: " + ", ".join(f"{k}={v[-1]:.4g}" for k, v in runs.items()),
             flush=True,

@@ -119,7 +119,7 @@ def _probes(tmp_path, finished_run):
         (
             "benchmarks/bench.py",
             ["--sections", "gpu"],
-            "unknown sections ['gpu']; valid: ik, env, training, suite, deploy",
+            "unknown sections ['gpu']; valid: ik, env, training, suite, terrain, deploy",
         ),
     ]
 

@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import hashlib
 import itertools
+import json
 
 import mujoco
 import numpy as np
 import pytest
+from conftest import load_script
 
 from quadctl import paths
 from quadctl.errors import ModelStructureError, UnknownNameError
 from quadctl.robot import load_robot
+from quadctl.suite import suite_terrain
 from quadctl.terrain import DEFAULT_LEVEL, KINDS, LEVEL_RANGE, LEVELS, TerrainSpec, generate_terrain, surface_slope
 from quadctl.worlds import build_world, load_world, set_terrain, world_for_robot
 
@@ -42,6 +46,63 @@ def test_terrain_fades_to_the_floor_at_its_border():
     h = generate_terrain(TerrainSpec(seed=2)).heights
     assert np.abs(h[0]).max() == 0 and np.abs(h[-1]).max() == 0
     assert np.abs(h[:, 0]).max() == 0 and np.abs(h[:, -1]).max() == 0
+
+
+#: sha256 (first 16 hex digits) of the heights of each kind on the rough world's extent (level
+#: 3, seed 7) and on the suite's course (level 5, test seed 30002), and of the training preset's
+#: bumps (level 4, seed 0): every recorded figure was made on these fields (numpy pinned in
+#: constraints.txt), so a faster generator must give the same bits.
+TERRAIN_DIGESTS = {
+    ("bumps", "rough"): "7c66423eadff50da",
+    ("bumps", "suite"): "01d22d34bc68e610",
+    ("blocks", "rough"): "cd6ef46e17d6c3c9",
+    ("blocks", "suite"): "d26b1a2f0c536520",
+    ("stairs_up", "rough"): "7e735cd10d48e846",
+    ("stairs_up", "suite"): "f8832f097d83a9bb",
+    ("stairs_down", "rough"): "1258b771ee8333cd",
+    ("stairs_down", "suite"): "fdb210e41879aad4",
+    ("slopes", "rough"): "b5b34363564902f5",
+    ("slopes", "suite"): "01df5f7081e42c27",
+    ("bumps", "rough L4"): "185e5a5d33f9d9f3",
+}
+
+
+@pytest.mark.parametrize(("kind", "extent"), sorted(TERRAIN_DIGESTS))
+def test_generated_terrain_keeps_its_bits(kind, extent):
+    if extent == "suite":
+        spec = suite_terrain(kind, 5, (0,)).spec(30002)
+    else:
+        spec = TerrainSpec(kind=kind, level=4 if extent == "rough L4" else 3, seed=0 if extent == "rough L4" else 7)
+    heights = generate_terrain.__wrapped__(spec).heights  # generated here, not a cached field
+    assert hashlib.sha256(heights.tobytes()).hexdigest()[:16] == TERRAIN_DIGESTS[kind, extent]
+
+
+@pytest.mark.parametrize("shape", [(7, 9), (1, 6), (6, 1), (1, 1)])
+def test_surface_slope_is_the_steepest_neighbour_difference_with_or_without_buffers(shape):
+    heights = np.random.default_rng(3).normal(0.0, 0.05, shape)
+    heights[-1, -1] -= 0.4  # the steepest differences go downhill: |d| must count them
+    reference = (
+        max(np.abs(np.diff(heights, axis=1)).max(initial=0.0), np.abs(np.diff(heights, axis=0)).max(initial=0.0))
+        / 0.025
+    )
+    work = (np.full((shape[0], shape[1] - 1), np.nan), np.full((shape[0] - 1, shape[1]), np.nan))
+    assert surface_slope(heights, 0.025) == reference
+    assert surface_slope(heights, 0.025, work) == reference
+    assert surface_slope(heights, 0.025, work) == reference  # the buffers' old values do not matter
+    if shape == (1, 1):
+        assert reference == 0.0
+
+
+def test_bench_terrain_section_times_every_kind_on_both_extents(tmp_path):
+    """``benchmarks/bench.py --sections terrain`` writes one generation time per kind and extent (no
+    target asserted: speed is the benchmark's to report)."""
+    bench = load_script("benchmarks/bench.py")
+    out = tmp_path / "bench.json"
+    assert bench.main(["--sections", "terrain", "--repeats", "1", "--json", str(out)]) == 0
+    result = json.loads(out.read_text())
+    keys = {f"{prefix}terrain_ms_{kind}" for kind in KINDS for prefix in ("", "suite_")}
+    assert keys <= set(result) and all(result[k] > 0 for k in keys)
+    assert result["sections"] == ["terrain"] and set(result["runs"]) == keys
 
 
 def test_unknown_level_lists_valid_levels():

@@ -240,10 +240,21 @@ def bilinear_heights(
     return np.where(inside, out, 0.0)
 
 
-def surface_slope(heights: np.ndarray, resolution: float) -> float:
-    """Steepest slope between neighbouring grid points (rise over run)."""
+def surface_slope(heights: np.ndarray, resolution: float, work: tuple[np.ndarray, np.ndarray] | None = None) -> float:
+    """Steepest slope between neighbouring grid points (rise over run) of the (nrow, ncol)
+    ``heights`` [m] on a grid of ``resolution`` [m].
+
+    Args:
+        work: buffers of shapes (nrow, ncol - 1) and (nrow - 1, ncol) for the differences along
+            x and y, for a caller that measures many surfaces of one shape (fresh arrays when
+            None; the result is the same).
+    """
     if heights.size == 0:
         return 0.0
-    gx = np.abs(np.diff(heights, axis=1)).max(initial=0.0) / resolution
-    gy = np.abs(np.diff(heights, axis=0)).max(initial=0.0) / resolution
+    dx, dy = (None, None) if work is None else work
+    dx = np.subtract(heights[:, 1:], heights[:, :-1], out=dx)
+    dy = np.subtract(heights[1:], heights[:-1], out=dy)
+    # max |d| as max(max d, -min d): exact, without a third array.
+    gx = max(dx.max(initial=0.0), -dx.min(initial=0.0)) / resolution
+    gy = max(dy.max(initial=0.0), -dy.min(initial=0.0)) / resolution
     return float(max(gx, gy))
