@@ -328,6 +328,7 @@ GAITS_RECIPE = REPO_ROOT / "training" / "experiments" / "distill_suite_gaits.yam
         (GAITS_RECIPE, "adaptive_suite_distilled_gaits_seed1", 1),
         (GAITS_RECIPE, "adaptive_suite_distilled_gaits_seed2", 2),
         (GAITS_RECIPE, "adaptive_suite_distilled_gaits_seed3", 3),
+        (GAITS_RECIPE, "adaptive_suite_distilled_gaits_seed4", 4),
     ],
 )
 def test_the_shipped_students_are_their_recipes_picks(recipe, name, seed, monkeypatch):
