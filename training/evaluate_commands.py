@@ -52,6 +52,13 @@ RESET_SEED_START = 1000
 ZERO_SEED_START = 2000
 
 
+def _mean_of_standing(errors: list[float]) -> float:
+    """Mean RMS velocity error of a heat-map cell over its trials that did not fall (NaN): NaN,
+    a blank cell, where every one fell."""
+    standing = [e for e in errors if not np.isnan(e)]
+    return float(np.mean(standing)) if standing else float("nan")
+
+
 def heat_map(results: dict, path: Path) -> None:
     import matplotlib
 
@@ -68,7 +75,7 @@ def heat_map(results: dict, path: Path) -> None:
             cells.setdefault((vx, wz), []).append(err)
         vxs = sorted({k[0] for k in cells})
         wzs = sorted({k[1] for k in cells})
-        grid = np.array([[np.nanmean(cells[(vx, wz)]) for vx in vxs] for wz in wzs])
+        grid = np.array([[_mean_of_standing(cells[(vx, wz)]) for vx in vxs] for wz in wzs])
         im = ax.imshow(grid, origin="lower", cmap="viridis", vmin=0.0, vmax=max(0.3, float(np.nanmax(grid))))
         ax.set_xticks(range(len(vxs)), [f"{v:.2f}" for v in vxs], fontsize=7)
         ax.set_yticks(range(len(wzs)), [f"{v:.2f}" for v in wzs], fontsize=7)
