@@ -69,6 +69,7 @@ def bumps(spec: TerrainSpec, rng: np.random.Generator) -> np.ndarray:
     window = _edge_window(spec, shape)
     amp = spec.bump_height
 
+    # The bisection's surfaces and their differences go into these; the one returned is fresh.
     scratch = np.empty(shape)
     nrow, ncol = shape
     work = (np.empty((nrow, ncol - 1)), np.empty((nrow - 1, ncol)))
