@@ -1,0 +1,136 @@
+"""The terrain suite's criteria for a learned controller, checked on the rows of a suite run.
+
+What the suite must show of a learned controller (each on the held-out test rows, every trial
+count scaled from "in 20"):
+
+- ``middle``: on every kind at :data:`~quadctl.terrain.MIDDLE_LEVEL`, at least
+  :data:`MIDDLE_RATIO` times the tuned fixed gait's mean distance with at most 1 fall in 20;
+- ``hardest``: per kind, at the hardest level where the tuned fixed gait falls in at least
+  :data:`HARD_FALL_SHARE` of its trials (a kind where it never does has no such cell), at most 1
+  fall in 20 and at least :data:`HARDEST_RATIO` times the tuned fixed gait's distance;
+- ``stairs``: on stairs up and down at every level whose rise is at least :data:`STAIRS_RISE` of
+  the hip height, at least 19 of 20 trials complete the course.
+
+The rows are those :func:`quadctl.suite_report.write_report` writes to its JSON (``rows``: one
+mapping per controller, kind and level). ``training/suite_criteria.py`` prints the verdicts.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any, NamedTuple
+
+from quadctl.errors import UnknownNameError
+from quadctl.terrain import KIND_LEVELS, MIDDLE_LEVEL
+
+#: The fixed-gait row every ratio is taken against.
+TUNED_ROW = "Tuned fixed gait"
+#: Mean distance over the tuned fixed gait's at the middle level, and at the hardest level.
+MIDDLE_RATIO, HARDEST_RATIO = 1.3, 1.5
+#: Falls, and trials that do not complete a stairs course, allowed per trial: 1 in 20.
+ALLOWED_SHARE = 1 / 20
+#: The tuned fixed gait's share of falls that makes a level hard.
+HARD_FALL_SHARE = 0.2
+#: Stairs whose rise over the hip height is at least this must be completed.
+STAIRS_RISE = 0.35
+STAIRS = ("stairs_up", "stairs_down")
+
+
+class Cell(NamedTuple):
+    """One criterion on one kind and level.
+
+    Attributes:
+        criterion: ``"middle"``, ``"hardest"`` or ``"stairs"``.
+        kind, level: the suite's row.
+        distance: the controller's mean distance [m].
+        reference: the tuned fixed gait's mean distance [m].
+        falls, trials: the controller's falls in its trials.
+        completed: its trials that completed the course.
+        met: whether the criterion holds; ``need`` says what it asks for.
+    """
+
+    criterion: str
+    kind: str
+    level: int
+    distance: float
+    reference: float
+    falls: int
+    trials: int
+    completed: int
+    met: bool
+    need: str
+
+    @property
+    def ratio(self) -> float:
+        """Distance over the tuned fixed gait's (NaN when that is not positive)."""
+        return self.distance / self.reference if self.reference > 0 else math.nan
+
+
+def _allowed(trials: int) -> int:
+    # 1 in 20, exact for multiples of 20 (floating 0.05 * 20 is 1.0000000000000002 or so).
+    return math.floor(ALLOWED_SHARE * trials + 1e-9)
+
+
+def _completed(row: Mapping[str, Any]) -> int:
+    rate = row["completion_rate"]
+    return 0 if rate is None or math.isnan(rate) else round(rate * row["trials"])
+
+
+def controllers(rows: Sequence[Mapping[str, Any]]) -> list[str]:
+    """The controllers of ``rows``, in their order."""
+    return list(dict.fromkeys(r["controller"] for r in rows))
+
+
+def check(rows: Sequence[Mapping[str, Any]], controller: str) -> list[Cell]:
+    """Every criterion cell of ``controller`` on ``rows`` (see the module docstring), middle level
+    first, then the hardest levels, then the stairs; a cell whose row is missing is left out.
+
+    Raises:
+        UnknownNameError: ``controller`` (or the tuned fixed gait) has no row.
+    """
+    names = controllers(rows)
+    for name in (controller, TUNED_ROW):
+        if name not in names:
+            raise UnknownNameError("suite controller", name, names)
+    own = {(r["kind"], r["level"]): r for r in rows if r["controller"] == controller}
+    tuned = {(r["kind"], r["level"]): r for r in rows if r["controller"] == TUNED_ROW}
+    kinds = list(dict.fromkeys(k for k, _ in own))
+
+    def cell(criterion: str, key: tuple[str, int], ratio: float | None) -> Cell | None:
+        row, ref = own.get(key), tuned.get(key)
+        if row is None or ref is None:
+            return None
+        falls, trials, completed = int(row["falls"]), int(row["trials"]), _completed(row)
+        allowed = _allowed(trials)
+        if ratio is None:
+            met = trials - completed <= allowed
+            need = f">= {trials - allowed}/{trials} completed"
+        else:
+            met = falls <= allowed and row["distance_mean"] >= ratio * ref["distance_mean"]
+            need = f">= {ratio}x, <= {allowed}/{trials} falls"
+        return Cell(criterion, *key, row["distance_mean"], ref["distance_mean"], falls, trials, completed, met, need)
+
+    cells = [cell("middle", (kind, MIDDLE_LEVEL), MIDDLE_RATIO) for kind in kinds]
+    for kind in kinds:
+        hard = [lv for (k, lv), r in tuned.items() if k == kind and r["falls"] >= HARD_FALL_SHARE * r["trials"]]
+        if hard:
+            cells.append(cell("hardest", (kind, max(hard)), HARDEST_RATIO))
+    for kind in STAIRS:
+        levels = sorted(lv for k, lv in own if k == kind and KIND_LEVELS[kind][lv] >= STAIRS_RISE)
+        cells.extend(cell("stairs", (kind, lv), None) for lv in levels)
+    return [c for c in cells if c is not None]
+
+
+def markdown(cells: Sequence[Cell]) -> str:
+    """The cells as a Markdown table."""
+    lines = [
+        "| criterion | kind | level | distance | vs tuned fixed gait | falls | completed | needs | met |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for c in cells:
+        lines.append(
+            f"| {c.criterion} | {c.kind} | {c.level} | {c.distance:.2f} m | {c.ratio:.2f}x | {c.falls}/{c.trials} "
+            f"| {c.completed}/{c.trials} | {c.need} | {'yes' if c.met else 'no'} |"
+        )
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,110 @@
+"""The suite's criteria, on synthetic rows whose verdicts are known, and the script on a file."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from quadctl.errors import UnknownNameError
+from quadctl.suite_criteria import TUNED_ROW, check, markdown
+from quadctl.terrain import KINDS
+from tests.conftest import load_script
+
+LEARNED = "Learned"
+
+
+def row(controller, kind, level, distance, falls=0, completed=0, trials=20):
+    return {
+        "controller": controller,
+        "kind": kind,
+        "level": level,
+        "trials": trials,
+        "distance_mean": distance,
+        "falls": falls,
+        "completion_rate": completed / trials,
+    }
+
+
+def suite(learned=None, tuned_falls=None):
+    """Every kind at levels 1-5: the tuned gait walks 10 m with ``tuned_falls[(kind, level)]`` falls
+    (0 elsewhere); the learned controller 15 m (1.5x) with no fall and every trial completed,
+    except where ``learned[(kind, level)]`` gives (distance, falls, completed)."""
+    learned, tuned_falls = learned or {}, tuned_falls or {}
+    rows = []
+    for kind in KINDS:
+        for level in range(1, 6):
+            rows.append(row(TUNED_ROW, kind, level, 10.0, tuned_falls.get((kind, level), 0)))
+            d, f, c = learned.get((kind, level), (15.0, 0, 20))
+            rows.append(row(LEARNED, kind, level, d, f, c))
+    return rows
+
+
+def verdicts(cells):
+    return {(c.criterion, c.kind, c.level): c.met for c in cells}
+
+
+def test_every_criterion_met_and_the_cells_it_checks():
+    cells = check(suite(tuned_falls={("bumps", 3): 4, ("bumps", 2): 5, ("stairs_down", 5): 6}), LEARNED)
+    v = verdicts(cells)
+    assert all(v.values())
+    assert [k for k in v if k[0] == "middle"] == [("middle", kind, 3) for kind in KINDS]
+    # the hardest level where the tuned gait falls in >= 20 %: bumps 3 (not 2), stairs down 5
+    assert [k for k in v if k[0] == "hardest"] == [("hardest", "bumps", 3), ("hardest", "stairs_down", 5)]
+    # stairs whose rise is >= 35 % of the hip height: levels 3-5, up and down
+    stairs = [("stairs", s, lv) for s in ("stairs_up", "stairs_down") for lv in (3, 4, 5)]
+    assert [k for k in v if k[0] == "stairs"] == stairs
+    assert cells[0].ratio == pytest.approx(1.5)
+
+
+def test_a_level_is_hard_from_20_percent_of_the_tuned_gait_falls():
+    cells = check(suite(tuned_falls={("slopes", 4): 3, ("slopes", 2): 4}), LEARNED)
+    assert [(c.kind, c.level) for c in cells if c.criterion == "hardest"] == [("slopes", 2)]
+
+
+@pytest.mark.parametrize(
+    "cell, learned, met",
+    [
+        (("middle", "blocks", 3), (13.0, 1, 20), True),  # 1.3x, 1 fall
+        (("middle", "blocks", 3), (12.99, 0, 20), False),  # under 1.3x
+        (("middle", "blocks", 3), (20.0, 2, 20), False),  # 2 falls
+        (("hardest", "bumps", 3), (15.0, 1, 20), True),  # 1.5x, 1 fall
+        (("hardest", "bumps", 3), (14.99, 0, 20), False),  # under 1.5x (1.3x is not enough here)
+        (("hardest", "bumps", 3), (30.0, 2, 20), False),
+        (("stairs", "stairs_up", 4), (15.0, 0, 19), True),  # 19 of 20 completed
+        (("stairs", "stairs_up", 4), (15.0, 0, 18), False),
+    ],
+)
+def test_each_threshold(cell, learned, met):
+    _, kind, level = cell
+    cells = check(suite({(kind, level): learned}, tuned_falls={("bumps", 3): 4}), LEARNED)
+    assert verdicts(cells)[cell] is met
+
+
+def test_other_trial_counts_scale_the_allowance():
+    rows = [row(TUNED_ROW, "bumps", 3, 10.0, 0, 0, 40), row(LEARNED, "bumps", 3, 15.0, 2, 40, 40)]
+    assert check(rows, LEARNED)[0].met  # 2 falls in 40
+    rows[1]["falls"] = 3
+    assert not check(rows, LEARNED)[0].met
+
+
+def test_an_unknown_controller_names_the_ones_there():
+    with pytest.raises(UnknownNameError, match=r"unknown suite controller 'Nope'; valid: Tuned fixed gait, Learned$"):
+        check(suite(), "Nope")
+    with pytest.raises(UnknownNameError, match="Tuned fixed gait"):
+        check([r for r in suite() if r["controller"] != TUNED_ROW], LEARNED)
+
+
+def test_the_script_prints_and_writes_the_cells(tmp_path, capsys):
+    path = tmp_path / "suite.json"
+    path.write_text(json.dumps({"rows": suite({("slopes", 3): (11.0, 0, 20)}, tuned_falls={("bumps", 3): 4})}))
+    script = load_script("training/suite_criteria.py")
+    out = tmp_path / "criteria.json"
+    assert script.main.__wrapped__([str(path), "--controller", LEARNED, "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "middle: 4 of 5 cells met\n" in text and "hardest: 1 of 1 cells met (all)" in text
+    assert "| middle | slopes | 3 | 11.00 m | 1.10x | 0/20 | 20/20 | >= 1.3x, <= 1/20 falls | no |" in text
+    cells = json.loads(out.read_text())["controllers"][LEARNED]
+    assert [c["met"] for c in cells if c["criterion"] == "middle"] == [True, True, True, True, False]
+    assert markdown(check(json.loads(path.read_text())["rows"], LEARNED)) in text
+    assert script.main([str(tmp_path / "missing.json"), "--controller", LEARNED]) == 2
