@@ -316,6 +316,7 @@ def test_distill_script_writes_a_run_the_tools_take(tmp_path, capsys):
 
 
 GAITS_RECIPE = REPO_ROOT / "training" / "experiments" / "distill_suite_gaits.yaml"
+WIDE_RECIPE = REPO_ROOT / "training" / "experiments" / "distill_suite_gaits_wide.yaml"
 
 
 @pytest.mark.parametrize(
@@ -329,6 +330,9 @@ GAITS_RECIPE = REPO_ROOT / "training" / "experiments" / "distill_suite_gaits.yam
         (GAITS_RECIPE, "adaptive_suite_distilled_gaits_seed2", 2),
         (GAITS_RECIPE, "adaptive_suite_distilled_gaits_seed3", 3),
         (GAITS_RECIPE, "adaptive_suite_distilled_gaits_seed4", 4),
+        (WIDE_RECIPE, "adaptive_suite_distilled_gaits_wide", 0),
+        (WIDE_RECIPE, "adaptive_suite_distilled_gaits_wide_seed1", 1),
+        (WIDE_RECIPE, "adaptive_suite_distilled_gaits_wide_seed2", 2),
     ],
 )
 def test_the_shipped_students_are_their_recipes_picks(recipe, name, seed, monkeypatch):
@@ -375,3 +379,10 @@ def test_distill_script_records_its_gait_teachers(tmp_path, monkeypatch):
     }
     assert len(expected) == 9 and record["gait_teachers"] == expected
     assert load_policy(tmp_path / "g").data.source["gait_teachers"] == expected
+
+
+def test_the_wide_recipe_is_the_gait_recipe_with_a_wider_student(monkeypatch):
+    monkeypatch.chdir(REPO_ROOT)  # the recipes' paths are relative to the repository
+    gaits, wide = DistillFile.read(GAITS_RECIPE), DistillFile.read(WIDE_RECIPE)
+    assert gaits.config.net_arch == (256, 256) and wide.config.net_arch == (512, 512)
+    assert wide == replace(gaits, config=replace(gaits.config, net_arch=(512, 512)))
