@@ -22,10 +22,9 @@ from collections.abc import Mapping, Sequence
 from typing import Any, NamedTuple
 
 from quadctl.errors import UnknownNameError
+from quadctl.suite import TUNED_ROW
 from quadctl.terrain import KIND_LEVELS, MIDDLE_LEVEL
 
-#: The fixed-gait row every ratio is taken against.
-TUNED_ROW = "Tuned fixed gait"
 #: Mean distance over the tuned fixed gait's at the middle level, and at the hardest level.
 MIDDLE_RATIO, HARDEST_RATIO = 1.3, 1.5
 #: Falls, and trials that do not complete a stairs course, allowed per trial: 1 in 20.

@@ -30,13 +30,13 @@ from quadctl.footholds import Footholds
 from quadctl.gait import GaitParams
 from quadctl.parallel import Executor
 from quadctl.splits import split_seeds
-from quadctl.suite import suite_env
+from quadctl.suite import TUNED_ROW, suite_env
 from quadctl.training.fanout import RowJob, evaluate_rows, policy_files
 from quadctl.training.policies import TrainedPolicy
 
 #: Reset seeds of the suite's trials: trial i starts from reset seed RESET_SEED_START + i.
 RESET_SEED_START = 1000
-BASELINES = ("Default gait", "Tuned fixed gait", "CasADi gait")
+BASELINES = ("Default gait", TUNED_ROW, "CasADi gait")
 
 
 @dataclass
@@ -124,7 +124,7 @@ def _fmt(r: RowSummary) -> str:
 FOOTHOLD_ROW = "Tuned fixed gait + footholds"
 #: The fixed-gait rows each learned row's distance is divided by, with their column headers.
 REFERENCE_ROWS: tuple[tuple[str, str], ...] = (
-    ("Tuned fixed gait", "vs tuned fixed gait"),
+    (TUNED_ROW, "vs tuned fixed gait"),
     (FOOTHOLD_ROW, "vs tuned + footholds"),
 )
 
