@@ -86,6 +86,8 @@ def suite(args: argparse.Namespace) -> int:
                 "candidates": len(result.history),
                 "calibration_speed": result.speed,
                 "calibration_falls": result.falls,
+                "calibration_max_tilt_deg": result.max_tilt_deg,
+                "calibration_safe": result.safe,
             }
             path = save_gait(REPO / "gaits" / "casadi" / f"{kind}_L{level}.yaml", f"casadi_{kind}_L{level}", p, source)
             print(

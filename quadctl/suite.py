@@ -21,6 +21,8 @@ X_MIN, X_MAX, HALF_WIDTH, PAD, FINISH = -1.0, 35.0, 2.5, 2.0, 8.0
 SUITE_LEVELS: tuple[int, ...] = (1, 2, MIDDLE_LEVEL, 4, 5)
 #: The row of the tuned fixed gait, the suite's reference for every ratio (quadctl.suite_report).
 TUNED_ROW = "Tuned fixed gait"
+#: The row of the calibrated CasADi gait (gaits/casadi/, examples/tune_gait.py --suite).
+CASADI_ROW = "CasADi gait"
 #: Training terrains of each kind and level in the curriculum's pool (a small pool, so the
 #: generated heightfields stay cached).
 CURRICULUM_SEEDS = 10

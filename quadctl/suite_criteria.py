@@ -11,6 +11,11 @@ count scaled from "in 20"):
 - ``stairs``: on stairs up and down at every level whose rise is at least :data:`STAIRS_RISE` of
   the hip height, at least 19 of 20 trials complete the course.
 
+And of the calibrated CasADi gait (:func:`check_casadi`), on every kind and level: at least
+:data:`CASADI_SPEED_SHARE` of the tuned fixed gait's mean speed with no fall, its calibration
+having walked at most :data:`CASADI_BUDGET_SHARE` of the simulated seconds the search spent on
+that row.
+
 The rows are those :func:`quadctl.suite_report.write_report` writes to its JSON (``rows``: one
 mapping per controller, kind and level). ``training/suite_criteria.py`` prints the verdicts.
 """
@@ -22,7 +27,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any, NamedTuple
 
 from quadctl.errors import UnknownNameError
-from quadctl.suite import TUNED_ROW
+from quadctl.suite import CASADI_ROW, TUNED_ROW
 from quadctl.terrain import KIND_LEVELS, MIDDLE_LEVEL
 
 #: Mean distance over the tuned fixed gait's at the middle level, and at the hardest level.
@@ -34,6 +39,9 @@ HARD_FALL_SHARE = 0.2
 #: Stairs whose rise over the hip height is at least this must be completed.
 STAIRS_RISE = 0.35
 STAIRS = ("stairs_up", "stairs_down")
+#: The CasADi gait's share of the tuned fixed gait's speed, and its calibration's largest share
+#: of the search's simulated seconds.
+CASADI_SPEED_SHARE, CASADI_BUDGET_SHARE = 0.85, 0.02
 
 
 class Cell(NamedTuple):
@@ -64,6 +72,33 @@ class Cell(NamedTuple):
     def ratio(self) -> float:
         """Distance over the tuned fixed gait's (NaN when that is not positive)."""
         return self.distance / self.reference if self.reference > 0 else math.nan
+
+
+class GaitCell(NamedTuple):
+    """The CasADi criterion on one kind and level.
+
+    Attributes:
+        kind, level: the suite's row.
+        speed, reference: the CasADi gait's and the tuned fixed gait's mean speed [m/s].
+        falls, trials: the CasADi gait's falls in its trials.
+        share: its calibration's simulated seconds over the search's (NaN: no record).
+        met: whether the criterion holds; ``need`` says what it asks for.
+    """
+
+    kind: str
+    level: int
+    speed: float
+    reference: float
+    falls: int
+    trials: int
+    share: float
+    met: bool
+    need: str
+
+    @property
+    def ratio(self) -> float:
+        """Speed over the tuned fixed gait's (NaN when that is not positive)."""
+        return self.speed / self.reference if self.reference > 0 else math.nan
 
 
 def _allowed(trials: int) -> int:
@@ -121,15 +156,76 @@ def check(rows: Sequence[Mapping[str, Any]], controller: str) -> list[Cell]:
     return [c for c in cells if c is not None]
 
 
+def check_casadi(rows: Sequence[Mapping[str, Any]], shares: Mapping[tuple[str, int], float]) -> list[GaitCell]:
+    """The CasADi criterion on every kind and level where both the CasADi gait and the tuned
+    fixed gait have a row, in the rows' order. ``shares``: per (kind, level), the calibration's
+    simulated seconds over the search's (``share_of_search`` of ``gaits/casadi/``); a missing
+    one fails its cell.
+
+    Raises:
+        UnknownNameError: the CasADi gait (or the tuned fixed gait) has no row.
+    """
+    names = controllers(rows)
+    for name in (CASADI_ROW, TUNED_ROW):
+        if name not in names:
+            raise UnknownNameError("suite controller", name, names)
+    tuned = {(r["kind"], r["level"]): r for r in rows if r["controller"] == TUNED_ROW}
+    need = f">= {CASADI_SPEED_SHARE}x speed, 0 falls, <= {CASADI_BUDGET_SHARE:.0%} of the search"
+    cells = []
+    for row in rows:
+        key = (row["kind"], row["level"])
+        if row["controller"] != CASADI_ROW or key not in tuned:
+            continue
+        speed, reference = row["speed_mean"], tuned[key]["speed_mean"]
+        share = float(shares.get(key, math.nan))
+        met = row["falls"] == 0 and speed >= CASADI_SPEED_SHARE * reference and share <= CASADI_BUDGET_SHARE
+        cells.append(GaitCell(*key, speed, reference, int(row["falls"]), int(row["trials"]), share, met, need))
+    return cells
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def casadi_markdown(cells: Sequence[GaitCell]) -> str:
+    """The CasADi cells as a Markdown table."""
+    header = ("kind", "level", "speed", "vs tuned fixed gait", "falls", "share of the search", "met")
+    return _table(
+        header,
+        [
+            (
+                c.kind,
+                str(c.level),
+                f"{c.speed:.3f} m/s",
+                f"{c.ratio:.2f}x",
+                f"{c.falls}/{c.trials}",
+                f"{c.share:.2%}",
+                "yes" if c.met else "no",
+            )
+            for c in cells
+        ],
+    )
+
+
 def markdown(cells: Sequence[Cell]) -> str:
     """The cells as a Markdown table."""
-    lines = [
-        "| criterion | kind | level | distance | vs tuned fixed gait | falls | completed | needs | met |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
-    for c in cells:
-        lines.append(
-            f"| {c.criterion} | {c.kind} | {c.level} | {c.distance:.2f} m | {c.ratio:.2f}x | {c.falls}/{c.trials} "
-            f"| {c.completed}/{c.trials} | {c.need} | {'yes' if c.met else 'no'} |"
-        )
-    return "\n".join(lines) + "\n"
+    header = ("criterion", "kind", "level", "distance", "vs tuned fixed gait", "falls", "completed", "needs", "met")
+    return _table(
+        header,
+        [
+            (
+                c.criterion,
+                c.kind,
+                str(c.level),
+                f"{c.distance:.2f} m",
+                f"{c.ratio:.2f}x",
+                f"{c.falls}/{c.trials}",
+                f"{c.completed}/{c.trials}",
+                c.need,
+                "yes" if c.met else "no",
+            )
+            for c in cells
+        ],
+    )

@@ -30,13 +30,13 @@ from quadctl.footholds import Footholds
 from quadctl.gait import GaitParams
 from quadctl.parallel import Executor
 from quadctl.splits import split_seeds
-from quadctl.suite import TUNED_ROW, suite_env
+from quadctl.suite import CASADI_ROW, TUNED_ROW, suite_env
 from quadctl.training.fanout import RowJob, evaluate_rows, policy_files
 from quadctl.training.policies import TrainedPolicy
 
 #: Reset seeds of the suite's trials: trial i starts from reset seed RESET_SEED_START + i.
 RESET_SEED_START = 1000
-BASELINES = ("Default gait", TUNED_ROW, "CasADi gait")
+BASELINES = ("Default gait", TUNED_ROW, CASADI_ROW)
 
 
 @dataclass

@@ -14,12 +14,17 @@ arbitrating:
   level-1 bumps its gait walked 0.23 m/s); where that is infeasible, the largest feasible
   clearance (a bisection on the NLP alone, no simulation);
 - calibration from simulation: each candidate (the NLP's fastest gait under the candidate's
-  settings) walks a few short trials on training terrain, starting 0.2 m before the obstacles.
-  First ``velocity_factor`` rises through
-  ``CalibrationConfig.velocity_factors`` until a candidate falls or the plan stops getting
-  faster; then, if one fell, a bisection on the nominal speed cap ``max_speed`` at the fastest
-  factor, the cap going up after a candidate that did not fall and down after one that did. The
-  fastest candidate (measured speed) that did not fall wins.
+  settings) walks a few short trials on training terrain, starting 0.2 m before the obstacles, and
+  is *safe* if none of them falls and none tilts the trunk beyond ``CalibrationConfig.max_tilt_deg``
+  (45 degrees, three quarters of the 60 degrees that end an episode: a trial that nearly fell is
+  not counted as safe). First every ``CalibrationConfig.velocity_factors`` plan walks (lowest
+  first; a factor whose plan is no faster than the last is skipped): whether a plan falls is not
+  monotone in the factor (on level-3 bumps the factor-1 plan fell where the factor-2 plan, with a
+  shorter cycle, did not). Then, if the fastest plan was not safe, a bisection on the nominal
+  speed cap ``max_speed`` at its factor (geometric midpoints, from the fastest safe candidate's
+  measured speed, or ``min_speed``, up to that plan's nominal speed), the cap going up after a
+  safe candidate and down after one that is not. The fastest safe candidate (measured speed)
+  wins; where none is safe, the one with the fewest falls, then the smallest tilt.
 
 The simulated seconds of the calibration are counted against a budget (2 % of what the MuJoCo
 search of :mod:`quadctl.gait_search` spent on the same kind and level).
@@ -28,6 +33,7 @@ search of :mod:`quadctl.gait_search` spent on the same kind and level).
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass, replace
 
 from quadctl.envs.config import EnvConfig
@@ -52,7 +58,8 @@ class CalibrationConfig:
     budget_s: float = 60.0
     trials: int = 2
     seconds: float = 5.0
-    min_speed: float = 0.15
+    min_speed: float = 0.02
+    max_tilt_deg: float = 45.0
     clearance_margin: float = 0.03
     seed_offset: int = 100
     velocity_factors: tuple[float, ...] = (1.0, 1.5, 2.0, 2.5)
@@ -60,6 +67,9 @@ class CalibrationConfig:
     def __post_init__(self) -> None:
         for name in ("budget_s", "seconds", "min_speed"):
             object.__setattr__(self, name, require_float("CalibrationConfig", name, getattr(self, name), 0.0))
+        object.__setattr__(
+            self, "max_tilt_deg", require_float("CalibrationConfig", "max_tilt_deg", self.max_tilt_deg, 0.0, 90.0)
+        )
         object.__setattr__(self, "trials", require_int("CalibrationConfig", "trials", self.trials, 1))
         object.__setattr__(self, "seed_offset", require_int("CalibrationConfig", "seed_offset", self.seed_offset, 0))
         factors = self.velocity_factors
@@ -82,7 +92,9 @@ class CalibratedGait:
 
     Attributes:
         params: the chosen gait.
-        speed: its measured speed in the calibration trials [m/s]; falls: their falls.
+        speed: its measured speed in the calibration trials [m/s]; falls: their falls;
+            max_tilt_deg: their largest trunk tilt [deg]; safe: whether it was safe (else no
+            candidate was).
         sim_seconds: simulated seconds the calibration walked [s].
         history: every candidate: cap, parameters, measured speed and falls.
     """
@@ -90,6 +102,8 @@ class CalibratedGait:
     params: GaitParams
     speed: float
     falls: int
+    max_tilt_deg: float
+    safe: bool
     sim_seconds: float
     history: list[dict]
 
@@ -166,13 +180,14 @@ def calibrated_gait(
             "params": params.to_dict(),
             "speed": row.speed_mean,
             "falls": row.falls,
+            "max_tilt_deg": row.max_tilt_deg,
+            "safe": row.falls == 0 and row.max_tilt_deg <= cfg.max_tilt_deg,
         }
         history.append(entry)
         return entry
 
-    # 1. the swing's joint-speed allowance, rising until a fall or no faster plan
-    fastest: dict | None = None
-    fell: dict | None = None
+    # 1. every swing joint-speed allowance's plan, lowest factor first
+    plans: list[dict] = []
     for factor in cfg.velocity_factors:
         if not affordable():
             break
@@ -182,27 +197,40 @@ def calibrated_gait(
         except InfeasibleGaitError:
             continue
         plan = tune_gait(robot, settings, ranges).params.nominal_speed()
-        if fastest is not None and plan <= fastest["nominal_speed"] + 1e-6:
-            break  # the plan is no faster: the joint speed no longer binds
-        entry = walk(settings)
-        if entry["falls"]:
-            fell = entry
-            break
-        fastest = entry
+        if plans and plan <= plans[-1]["nominal_speed"] + 1e-6:
+            continue  # the plan is no faster: the joint speed no longer binds
+        plans.append(walk(settings))
     if not history:
         raise InfeasibleGaitError(f"no feasible CasADi gait for {spec.kind} level {spec.level} at any velocity factor")
-    # 2. a fall: bisection on the speed cap at the fastest factor (the one that fell)
-    if fell is not None:
-        settings = replace(model, velocity_factor=fell["velocity_factor"], clearance=fell["clearance"])
-        lo = cfg.min_speed if fastest is None else fastest["speed"]
-        hi = fell["nominal_speed"]
-        while affordable() and hi - lo > 0.02:
-            cap = 0.5 * (lo + hi)
-            entry = walk(replace(settings, max_speed=cap))
-            if entry["falls"]:
-                hi = cap
-            else:
+    # 2. the fastest plan not safe: bisection on the speed cap at its factor, between the fastest
+    # safe candidate's speed (or min_speed) and the lowest cap found unsafe
+    top = plans[-1]
+    if not top["safe"]:
+        line = replace(model, velocity_factor=top["velocity_factor"], clearance=top["clearance"])
+        lo = max([cfg.min_speed, *(e["speed"] for e in history if e["safe"])])
+        hi = top["nominal_speed"]
+        while affordable() and hi > 1.1 * lo:
+            cap = math.sqrt(lo * hi)
+            try:
+                entry = walk(replace(line, max_speed=cap))
+            except InfeasibleGaitError:
+                break
+            if entry["safe"]:
                 lo = cap
-    safe = [e for e in history if e["falls"] == 0]
-    chosen = max(safe, key=lambda e: e["speed"]) if safe else min(history, key=lambda e: (e["falls"], -e["speed"]))
-    return CalibratedGait(GaitParams.from_dict(chosen["params"]), chosen["speed"], chosen["falls"], spent[0], history)
+            else:
+                hi = cap
+    safe = [e for e in history if e["safe"]]
+    chosen = (
+        max(safe, key=lambda e: e["speed"])
+        if safe
+        else min(history, key=lambda e: (e["falls"], e["max_tilt_deg"], -e["speed"]))
+    )
+    return CalibratedGait(
+        GaitParams.from_dict(chosen["params"]),
+        chosen["speed"],
+        chosen["falls"],
+        chosen["max_tilt_deg"],
+        chosen["safe"],
+        spent[0],
+        history,
+    )

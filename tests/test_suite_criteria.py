@@ -7,7 +7,8 @@ import json
 import pytest
 
 from quadctl.errors import UnknownNameError
-from quadctl.suite_criteria import TUNED_ROW, check, markdown
+from quadctl.suite import CASADI_ROW
+from quadctl.suite_criteria import TUNED_ROW, check, check_casadi, markdown
 from quadctl.terrain import KINDS
 from tests.conftest import load_script
 
@@ -108,3 +109,82 @@ def test_the_script_prints_and_writes_the_cells(tmp_path, capsys):
     assert [c["met"] for c in cells if c["criterion"] == "middle"] == [True, True, True, True, False]
     assert markdown(check(json.loads(path.read_text())["rows"], LEARNED)) in text
     assert script.main([str(tmp_path / "missing.json"), "--controller", LEARNED]) == 2
+
+
+def gait_rows(casadi=None, trials=20):
+    """Every kind at levels 1-5: the tuned gait at 1.0 m/s, the CasADi gait at 0.9 m/s with no
+    fall, except where ``casadi[(kind, level)]`` gives (speed, falls)."""
+    casadi = casadi or {}
+    rows = []
+    for kind in KINDS:
+        for level in range(1, 6):
+            common = {"kind": kind, "level": level, "trials": trials}
+            rows.append({"controller": TUNED_ROW, **common, "speed_mean": 1.0, "falls": 0})
+            speed, falls = casadi.get((kind, level), (0.9, 0))
+            rows.append({"controller": CASADI_ROW, **common, "speed_mean": speed, "falls": falls})
+    return rows
+
+
+def shares(value=0.01, **at):
+    return {(kind, level): at.get(f"{kind}_{level}", value) for kind in KINDS for level in range(1, 6)}
+
+
+def test_the_casadi_criterion_on_every_kind_and_level():
+    cells = check_casadi(gait_rows(), shares())
+    assert [(c.kind, c.level) for c in cells] == [(k, lv) for k in KINDS for lv in range(1, 6)]
+    assert all(c.met for c in cells) and cells[0].ratio == pytest.approx(0.9)
+
+
+@pytest.mark.parametrize(
+    "casadi, share, met",
+    [
+        ((0.85, 0), 0.02, True),  # 0.85x, no fall, 2 % of the search
+        ((0.8499, 0), 0.01, False),  # under 0.85x
+        ((2.0, 1), 0.01, False),  # one fall
+        ((0.9, 0), 0.0201, False),  # over 2 % of the search
+        ((0.9, 0), None, False),  # no record of the calibration's share
+    ],
+)
+def test_each_casadi_threshold(casadi, share, met):
+    at = shares()
+    if share is None:
+        del at[("stairs_up", 2)]
+    else:
+        at[("stairs_up", 2)] = share
+    cells = {(c.kind, c.level): c for c in check_casadi(gait_rows({("stairs_up", 2): casadi}), at)}
+    assert cells[("stairs_up", 2)].met is met
+    assert sum(c.met for c in cells.values()) == len(cells) - (not met)
+
+
+def test_the_casadi_criterion_needs_both_rows():
+    for name in (CASADI_ROW, TUNED_ROW):
+        with pytest.raises(UnknownNameError, match=name):
+            check_casadi([r for r in gait_rows() if r["controller"] != name], shares())
+
+
+def write_gaits(directory, at):
+    directory.mkdir()
+    for (kind, level), share in at.items():
+        (directory / f"{kind}_L{level}.yaml").write_text(f"name: g\nsource:\n  share_of_search: {share}\n")
+
+
+def test_the_script_checks_the_casadi_gait_with_the_shares_of_its_files(tmp_path, capsys):
+    path = tmp_path / "suite.json"
+    path.write_text(json.dumps({"rows": gait_rows({("slopes", 4): (0.3, 0), ("bumps", 1): (1.1, 2)})}))
+    gaits = tmp_path / "gaits"
+    at = shares()
+    at[("blocks", 5)] = 0.03
+    write_gaits(gaits, at)
+    script = load_script("training/suite_criteria.py")
+    out = tmp_path / "criteria.json"
+    assert script.main.__wrapped__([str(path), "--casadi", "--casadi-gaits", str(gaits), "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "casadi: 22 of 25 cells met" in text
+    assert "| slopes | 4 | 0.300 m/s | 0.30x | 0/20 | 1.00% | no |" in text
+    assert "| blocks | 5 | 0.900 m/s | 0.90x | 0/20 | 3.00% | no |" in text
+    cells = json.loads(out.read_text())["controllers"][CASADI_ROW]
+    assert [(c["kind"], c["level"]) for c in cells if not c["met"]] == [("bumps", 1), ("blocks", 5), ("slopes", 4)]
+    # neither --controller nor --casadi, and a gait file without its share: usage errors
+    assert script.main([str(path)]) == 2
+    (gaits / "bumps_L1.yaml").write_text("name: g\n")
+    assert script.main([str(path), "--casadi", "--casadi-gaits", str(gaits)]) == 2

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 
 import casadi as ca
@@ -107,7 +108,7 @@ def test_feasible_clearance_is_the_wanted_one_or_the_largest_feasible_below(robo
             tune_gait(robot, TuningConfig(objective="speed", clearance=got + 2e-3, servo_envelope=True))
 
 
-def test_calibration_keeps_to_its_budget_and_picks_the_fastest_candidate_that_did_not_fall(robot):
+def test_calibration_keeps_to_its_budget_and_picks_the_fastest_safe_candidate(robot):
     from quadctl.envs.config import EnvConfig
     from quadctl.splits import split_seeds
     from quadctl.suite import suite_terrain
@@ -118,10 +119,80 @@ def test_calibration_keeps_to_its_budget_and_picks_the_fastest_candidate_that_di
     result = calibrated_gait(robot, base, cfg)
     assert 0 < result.sim_seconds <= cfg.budget_s + 1e-9
     assert 1 <= len(result.history) <= 2
-    safe = [e for e in result.history if e["falls"] == 0]
+    for e in result.history:
+        assert e["safe"] == (e["falls"] == 0 and e["max_tilt_deg"] <= cfg.max_tilt_deg)
+    safe = [e for e in result.history if e["safe"]]
     if safe:
         assert result.speed == max(e["speed"] for e in safe) and result.falls == 0
     assert [e["velocity_factor"] for e in result.history] == sorted(e["velocity_factor"] for e in result.history)
+
+
+def _scripted_trials(monkeypatch, outcomes):
+    """Replace the calibration's MuJoCo trials by ``outcomes`` in call order, each (speed, falls,
+    max tilt [deg]) of a one-trial row of 2 s; returns the list of the gaits walked."""
+    from types import SimpleNamespace
+
+    import quadctl.tuning_calibration as calibration
+
+    walked = []
+    script = iter(outcomes)
+
+    def fake_row(config, policy, specs, seconds, label, terrain_label):
+        speed, falls, tilt = next(script)
+        walked.append(config.gait)
+        return SimpleNamespace(speed_mean=speed, falls=falls, max_tilt_deg=tilt), [SimpleNamespace(duration=2.0)]
+
+    monkeypatch.setattr(calibration, "evaluate_row", fake_row)
+    return walked
+
+
+def _calibrate(robot, **config):
+    from quadctl.envs.config import EnvConfig
+    from quadctl.splits import split_seeds
+    from quadctl.suite import suite_terrain
+    from quadctl.tuning_calibration import CalibrationConfig, calibrated_gait
+
+    base = EnvConfig(terrain=suite_terrain("bumps", 3, split_seeds("train", 1)))
+    return calibrated_gait(robot, base, CalibrationConfig(trials=1, seconds=2.0, **config))
+
+
+def test_a_factor_that_falls_does_not_end_the_sweep(robot, monkeypatch):
+    # The factor-1 plan falls, the factor-2 plan (faster) does not: both walk, the second wins,
+    # and no cap is bisected (the fastest plan is safe).
+    walked = _scripted_trials(monkeypatch, [(0.6, 1, 70.0), (1.0, 0, 20.0)])
+    result = _calibrate(robot, budget_s=20.0, velocity_factors=(1.0, 2.0))
+    assert [e["velocity_factor"] for e in result.history] == [1.0, 2.0]
+    assert [e["cap"] for e in result.history] == [None, None]
+    assert result.speed == 1.0 and result.falls == 0 and result.params == walked[1]
+
+
+def test_a_trial_that_nearly_fell_is_not_safe(robot, monkeypatch):
+    # No fall, but 50 degrees of tilt: not safe, so the cap is bisected below that plan.
+    _scripted_trials(monkeypatch, [(1.0, 0, 50.0), (0.3, 0, 10.0)])
+    result = _calibrate(robot, budget_s=4.0, velocity_factors=(2.0,))
+    first, second = result.history
+    assert not first["safe"] and second["safe"]
+    assert result.speed == 0.3 and result.params.to_dict() == second["params"]
+
+
+def test_the_cap_bisection_is_geometric_between_the_safe_speed_and_the_unsafe_cap(robot, monkeypatch):
+    # Unsafe plan, then safe, unsafe: caps sqrt(min_speed * top), then sqrt(cap1 * top), then
+    # sqrt(cap1 * cap2).
+    _scripted_trials(monkeypatch, [(1.0, 1, 70.0), (0.2, 0, 10.0), (0.5, 1, 65.0), (0.3, 0, 12.0)])
+    result = _calibrate(robot, budget_s=8.0, velocity_factors=(2.0,), min_speed=0.02)
+    top, *bisected = result.history
+    caps = [e["cap"] for e in bisected]
+    assert caps[0] == pytest.approx(math.sqrt(0.02 * top["nominal_speed"]))
+    assert caps[1] == pytest.approx(math.sqrt(caps[0] * top["nominal_speed"]))
+    assert caps[2] == pytest.approx(math.sqrt(caps[0] * caps[1]))
+    assert result.speed == 0.3 and result.sim_seconds == 8.0
+
+
+def test_with_no_safe_candidate_the_fewest_falls_then_the_least_tilt_wins(robot, monkeypatch):
+    _scripted_trials(monkeypatch, [(0.5, 1, 70.0), (0.2, 1, 62.0), (0.1, 1, 66.0)])
+    result = _calibrate(robot, budget_s=6.0, velocity_factors=(2.0,))
+    assert len(result.history) == 3 and result.speed == 0.2
+    assert not result.safe and result.falls == 1 and result.max_tilt_deg == 62.0
 
 
 @pytest.mark.parametrize("factors", [(), (2.0, 1.0), (1.0, 5.0), "1.0"])
@@ -130,3 +201,11 @@ def test_calibration_config_refuses_bad_velocity_factors(factors):
 
     with pytest.raises(ConfigError, match="velocity_factors"):
         CalibrationConfig(velocity_factors=factors)
+
+
+@pytest.mark.parametrize("tilt", [-1.0, 91.0, float("nan")])
+def test_calibration_config_refuses_a_tilt_bound_outside_0_90(tilt):
+    from quadctl.tuning_calibration import CalibrationConfig
+
+    with pytest.raises(ConfigError, match="max_tilt_deg"):
+        CalibrationConfig(max_tilt_deg=tilt)

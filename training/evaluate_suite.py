@@ -38,7 +38,7 @@ from quadctl.errors import UsageError
 from quadctl.footholds import Footholds
 from quadctl.gait import GaitParams, load_gait
 from quadctl.parallel import make_executor
-from quadctl.suite import SUITE_LEVELS
+from quadctl.suite import CASADI_ROW, SUITE_LEVELS
 from quadctl.suite_report import FOOTHOLD_ROW, RESET_SEED_START, run_suite, write_report
 from quadctl.terrain import KINDS, LEVEL_RANGE
 from quadctl.training import load_policy
@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     gaits = {
         "Default gait": lambda kind, level: GaitParams(),
         "Tuned fixed gait": _gait_files(GAITS / "search"),
-        "CasADi gait": _gait_files(GAITS / "casadi"),
+        CASADI_ROW: _gait_files(GAITS / "casadi"),
     }
     footholds = {}
     if not getattr(args, "no_footholds", False):

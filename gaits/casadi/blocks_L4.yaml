@@ -1,18 +1,20 @@
 name: casadi_blocks_L4
 gait:
-  step_height: 0.076445311500057
-  step_length: 0.02474281159494965
-  cycle_time: 0.3872432562070978
-  body_height: 0.15918039043887935
+  step_height: 0.07999999922575174
+  step_length: 0.008441979933010706
+  cycle_time: 0.400465265935736
+  body_height: 0.17023614940408768
   duty_factor: 0.5
   pattern: trot
 source:
   tool: examples/tune_gait.py --suite
   kind: blocks
   level: 4
-  calibration_sim_seconds: 7.539999999999503
+  calibration_sim_seconds: 53.659999999996444
   search_sim_seconds: 3107.4200000000615
-  share_of_search: 0.002426450238461281
-  candidates: 1
-  calibration_speed: 0.11484831038725278
-  calibration_falls: 1
+  share_of_search: 0.017268344800508262
+  candidates: 8
+  calibration_speed: 0.0387335377611354
+  calibration_falls: 0
+  calibration_max_tilt_deg: 29.31274260617492
+  calibration_safe: true

@@ -1,7 +1,7 @@
 name: casadi_bumps_L1
 gait:
-  step_height: 0.04655380975077004
-  step_length: 0.12810565001770133
+  step_height: 0.04655380975077005
+  step_length: 0.1281056500177013
   cycle_time: 0.24
   body_height: 0.19419353245385712
   duty_factor: 0.5
@@ -14,5 +14,7 @@ source:
   search_sim_seconds: 3454.1800000001
   share_of_search: 0.0057900862143831205
   candidates: 2
-  calibration_speed: 1.1933655277687154
+  calibration_speed: 1.1933655277693056
   calibration_falls: 0
+  calibration_max_tilt_deg: 10.317416513621014
+  calibration_safe: true

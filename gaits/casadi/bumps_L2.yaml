@@ -16,3 +16,5 @@ source:
   candidates: 3
   calibration_speed: 1.1138310524438597
   calibration_falls: 0
+  calibration_max_tilt_deg: 10.806199467399328
+  calibration_safe: true
