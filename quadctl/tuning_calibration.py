@@ -21,10 +21,11 @@ arbitrating:
   first; a factor whose plan is no faster than the last is skipped): whether a plan falls is not
   monotone in the factor (on level-3 bumps the factor-1 plan fell where the factor-2 plan, with a
   shorter cycle, did not). Then, if the fastest plan was not safe, a bisection on the nominal
-  speed cap ``max_speed`` at its factor (geometric midpoints, from the fastest safe candidate's
-  measured speed, or ``min_speed``, up to that plan's nominal speed), the cap going up after a
-  safe candidate and down after one that is not. The fastest safe candidate (measured speed)
-  wins; where none is safe, the one with the fewest falls, then the smallest tilt.
+  speed cap ``max_speed`` at its factor, with geometric midpoints, from the largest of
+  ``min_speed`` and the safe candidates' measured speeds up to that plan's nominal speed: the cap
+  goes up after a safe candidate and down after one that is not, until the upper end is within
+  10 % of the lower or the budget is spent. The fastest safe candidate (measured speed) wins;
+  where none is safe, the one with the fewest falls, then the smallest tilt.
 
 The simulated seconds of the calibration are counted against a budget (2 % of what the MuJoCo
 search of :mod:`quadctl.gait_search` spent on the same kind and level).
@@ -65,8 +66,12 @@ class CalibrationConfig:
     velocity_factors: tuple[float, ...] = (1.0, 1.5, 2.0, 2.5)
 
     def __post_init__(self) -> None:
-        for name in ("budget_s", "seconds", "min_speed"):
+        for name in ("budget_s", "seconds"):
             object.__setattr__(self, name, require_float("CalibrationConfig", name, getattr(self, name), 0.0))
+        # the cap bisection's geometric midpoints need a positive lower end
+        object.__setattr__(
+            self, "min_speed", require_float("CalibrationConfig", "min_speed", self.min_speed, 0.0, low_open=True)
+        )
         object.__setattr__(
             self, "max_tilt_deg", require_float("CalibrationConfig", "max_tilt_deg", self.max_tilt_deg, 0.0, 90.0)
         )
@@ -96,7 +101,8 @@ class CalibratedGait:
             max_tilt_deg: their largest trunk tilt [deg]; safe: whether it was safe (else no
             candidate was).
         sim_seconds: simulated seconds the calibration walked [s].
-        history: every candidate: cap, parameters, measured speed and falls.
+        history: every candidate: velocity factor, clearance, cap, nominal speed, parameters,
+            measured speed, falls, largest tilt and whether it was safe.
     """
 
     params: GaitParams

@@ -182,9 +182,36 @@ def test_the_script_checks_the_casadi_gait_with_the_shares_of_its_files(tmp_path
     assert "casadi: 22 of 25 cells met" in text
     assert "| slopes | 4 | 0.300 m/s | 0.30x | 0/20 | 1.00% | no |" in text
     assert "| blocks | 5 | 0.900 m/s | 0.90x | 0/20 | 3.00% | no |" in text
-    cells = json.loads(out.read_text())["controllers"][CASADI_ROW]
+    cells = json.loads(out.read_text())["casadi"]
     assert [(c["kind"], c["level"]) for c in cells if not c["met"]] == [("bumps", 1), ("blocks", 5), ("slopes", 4)]
-    # neither --controller nor --casadi, and a gait file without its share: usage errors
-    assert script.main([str(path)]) == 2
-    (gaits / "bumps_L1.yaml").write_text("name: g\n")
-    assert script.main([str(path), "--casadi", "--casadi-gaits", str(gaits)]) == 2
+    # a kind and level without a gait file: not met, its share null in the JSON
+    (gaits / "stairs_up_L2.yaml").unlink()
+    assert script.main.__wrapped__([str(path), "--casadi", "--casadi-gaits", str(gaits), "--json", str(out)]) == 0
+    cell = next(c for c in json.loads(out.read_text())["casadi"] if (c["kind"], c["level"]) == ("stairs_up", 2))
+    assert cell["share"] is None and not cell["met"]
+    assert "casadi: 21 of 25 cells met" in capsys.readouterr().out
+
+
+def test_the_script_refuses_bad_casadi_input(tmp_path, capsys):
+    path = tmp_path / "suite.json"
+    path.write_text(json.dumps({"rows": gait_rows()}))
+    gaits = tmp_path / "gaits"
+    write_gaits(gaits, shares())
+    script = load_script("training/suite_criteria.py")
+    casadi = [str(path), "--casadi", "--casadi-gaits", str(gaits)]
+    assert script.main(casadi) == 0
+    capsys.readouterr()
+    assert script.main([str(path)]) == 2  # neither --controller nor --casadi
+    assert "nothing to check" in capsys.readouterr().err
+    assert script.main([str(path), "--casadi", "--casadi-gaits", str(tmp_path / "none")]) == 2
+    assert "no CasADi gait files" in capsys.readouterr().err
+    path.write_text(json.dumps({"rows": [{k: v for k, v in r.items() if k != "speed_mean"} for r in gait_rows()]}))
+    assert script.main(casadi) == 2
+    assert "a row has no 'speed_mean'" in capsys.readouterr().err
+    path.write_text(json.dumps({"rows": [1, 2]}))
+    assert script.main(casadi) == 2
+    assert "not a list of mappings" in capsys.readouterr().err
+    path.write_text(json.dumps({"rows": gait_rows()}))
+    (gaits / "bumps_L1.yaml").write_text("name: g\n")  # a gait file without its share
+    assert script.main(casadi) == 2
+    assert "bumps_L1.yaml: not a CasADi gait file with source.share_of_search" in capsys.readouterr().err

@@ -122,8 +122,11 @@ def test_calibration_keeps_to_its_budget_and_picks_the_fastest_safe_candidate(ro
     for e in result.history:
         assert e["safe"] == (e["falls"] == 0 and e["max_tilt_deg"] <= cfg.max_tilt_deg)
     safe = [e for e in result.history if e["safe"]]
+    assert result.safe == bool(safe)
     if safe:
         assert result.speed == max(e["speed"] for e in safe) and result.falls == 0
+    else:
+        assert (result.falls, result.max_tilt_deg) == min((e["falls"], e["max_tilt_deg"]) for e in result.history)
     assert [e["velocity_factor"] for e in result.history] == sorted(e["velocity_factor"] for e in result.history)
 
 
@@ -188,6 +191,18 @@ def test_the_cap_bisection_is_geometric_between_the_safe_speed_and_the_unsafe_ca
     assert result.speed == 0.3 and result.sim_seconds == 8.0
 
 
+def test_the_cap_bisection_starts_from_the_fastest_safe_speed(robot, monkeypatch):
+    # The factor-1 plan is safe at 0.4 m/s, the faster factor-2 plan is not: the first cap is
+    # sqrt(0.4 * that plan's nominal speed), at factor 2; the safe 0.4 m/s plan stays the answer
+    # when the bisected one is not safe either.
+    _scripted_trials(monkeypatch, [(0.4, 0, 15.0), (1.0, 1, 70.0), (0.9, 1, 65.0)])
+    result = _calibrate(robot, budget_s=6.0, velocity_factors=(1.0, 2.0), min_speed=0.02)
+    first, top, bisected = result.history
+    assert bisected["velocity_factor"] == 2.0
+    assert bisected["cap"] == pytest.approx(math.sqrt(0.4 * top["nominal_speed"]))
+    assert result.safe and result.speed == 0.4 and result.params.to_dict() == first["params"]
+
+
 def test_with_no_safe_candidate_the_fewest_falls_then_the_least_tilt_wins(robot, monkeypatch):
     _scripted_trials(monkeypatch, [(0.5, 1, 70.0), (0.2, 1, 62.0), (0.1, 1, 66.0)])
     result = _calibrate(robot, budget_s=6.0, velocity_factors=(2.0,))
@@ -209,3 +224,11 @@ def test_calibration_config_refuses_a_tilt_bound_outside_0_90(tilt):
 
     with pytest.raises(ConfigError, match="max_tilt_deg"):
         CalibrationConfig(max_tilt_deg=tilt)
+
+
+@pytest.mark.parametrize("speed", [0.0, -0.1])
+def test_calibration_config_refuses_a_floor_speed_that_is_not_positive(speed):
+    from quadctl.tuning_calibration import CalibrationConfig
+
+    with pytest.raises(ConfigError, match="min_speed"):
+        CalibrationConfig(min_speed=speed)

@@ -14,35 +14,57 @@ criterion (met on every cell or not); ``--json`` writes the cells.
 
 ``--casadi``: the CasADi gait's criterion on every kind and level (at least 0.85x the tuned fixed
 gait's mean speed, no fall, its calibration within 2 % of the search's simulated seconds, read
-from the ``share_of_search`` of each ``--casadi-gaits`` file, default ``gaits/casadi/``).
+from the ``share_of_search`` of each ``--casadi-gaits`` file, default ``gaits/casadi/``; a kind
+and level without a file is not met); ``--json`` writes its cells under ``casadi``.
 """
 
 from __future__ import annotations
 
 import json
+import math
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import yaml
 
 from quadctl.cli import ArgumentParser, command
 from quadctl.errors import UsageError
 from quadctl.fileio import write_json_atomic
+from quadctl.suite import CASADI_ROW
 from quadctl.suite_criteria import casadi_markdown, check, check_casadi, markdown
+from quadctl.terrain import KIND_LEVELS
 
 REPO = Path(__file__).resolve().parent.parent
 
 
 def calibration_shares(directory: Path) -> dict[tuple[str, int], float]:
-    """Per (kind, level), ``source.share_of_search`` of the CasADi gait files in ``directory``
-    (``<kind>_L<level>.yaml``, as ``examples/tune_gait.py --suite`` writes them)."""
+    """Per (kind, level), ``source.share_of_search`` of the CasADi gait files
+    ``directory/<kind>_L<level>.yaml`` (as ``examples/tune_gait.py --suite`` writes them); a kind
+    and level without a file has no entry (its cell is not met)."""
     shares = {}
-    for path in sorted(directory.glob("*_L*.yaml")):
-        kind, _, level = path.stem.rpartition("_L")
-        try:
-            shares[(kind, int(level))] = float(yaml.safe_load(path.read_text())["source"]["share_of_search"])
-        except (ValueError, KeyError, TypeError, yaml.YAMLError) as exc:
-            raise UsageError(f"{path}: not a CasADi gait file with source.share_of_search ({exc!r})") from None
+    for kind, levels in KIND_LEVELS.items():
+        for level in levels:
+            path = directory / f"{kind}_L{level}.yaml"
+            if not path.is_file():
+                continue
+            try:
+                shares[(kind, level)] = float(yaml.safe_load(path.read_text())["source"]["share_of_search"])
+            except (ValueError, KeyError, TypeError, yaml.YAMLError) as exc:
+                raise UsageError(f"{path}: not a CasADi gait file with source.share_of_search ({exc!r})") from None
+    if not shares:
+        raise UsageError(
+            f"{directory}: no CasADi gait files <kind>_L<level>.yaml (write them with examples/tune_gait.py --suite)"
+        )
     return shares
+
+
+def _cells(path: Path, check_rows: Callable[..., list], *args: Any) -> list:
+    # a row without a field the criterion reads is bad input, not a traceback
+    try:
+        return check_rows(*args)
+    except KeyError as exc:
+        raise UsageError(f"{path}: a row has no {exc} (rows as training/evaluate_suite.py writes them)") from None
 
 
 @command
@@ -64,9 +86,11 @@ def main(argv: list[str] | None = None) -> int:
         raise UsageError(f"{args.suite_json}: no such file (write it with training/evaluate_suite.py)") from None
     except (json.JSONDecodeError, KeyError, TypeError) as exc:
         raise UsageError(f"{args.suite_json}: not a suite JSON with 'rows' ({exc!r})") from None
+    if not isinstance(rows, list) or not all(isinstance(r, dict) for r in rows):
+        raise UsageError(f"{args.suite_json}: 'rows' is not a list of mappings (one per controller, kind and level)")
     out = {}
     for name in args.controller:
-        cells = check(rows, name)
+        cells = _cells(args.suite_json, check, rows, name)
         out[name] = [{**c._asdict(), "ratio": c.ratio} for c in cells]
         print(f"## {name}\n\n{markdown(cells)}")
         for criterion in dict.fromkeys(c.criterion for c in cells):
@@ -75,12 +99,19 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{criterion}: {met} of {len(of)} cells met" + (" (all)" if met == len(of) else ""))
         print()
     if args.casadi:
-        cells = check_casadi(rows, calibration_shares(args.casadi_gaits))
-        out["CasADi gait"] = [{**c._asdict(), "ratio": c.ratio} for c in cells]
+        cells = _cells(args.suite_json, check_casadi, rows, calibration_shares(args.casadi_gaits))
+        # a share without a file is NaN in the cell, null in the JSON
+        casadi = [{**c._asdict(), "share": None if math.isnan(c.share) else c.share, "ratio": c.ratio} for c in cells]
         met = sum(c.met for c in cells)
-        print(f"## CasADi gait\n\n{casadi_markdown(cells)}\ncasadi: {met} of {len(cells)} cells met")
+        print(
+            f"## {CASADI_ROW}\n\n{casadi_markdown(cells)}\ncasadi: {met} of {len(cells)} cells met"
+            + (" (all)" if met == len(cells) else "")
+        )
     if args.json is not None:
-        write_json_atomic(args.json, {"suite": str(args.suite_json), "controllers": out})
+        record = {"suite": str(args.suite_json), "controllers": out}
+        if args.casadi:
+            record["casadi"] = casadi
+        write_json_atomic(args.json, record)
     return 0
 
 
