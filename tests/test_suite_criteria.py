@@ -109,6 +109,10 @@ def test_the_script_prints_and_writes_the_cells(tmp_path, capsys):
     assert [c["met"] for c in cells if c["criterion"] == "middle"] == [True, True, True, True, False]
     assert markdown(check(json.loads(path.read_text())["rows"], LEARNED)) in text
     assert script.main([str(tmp_path / "missing.json"), "--controller", LEARNED]) == 2
+    capsys.readouterr()
+    assert script.main([str(path), "--controller", "Nope"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown suite controller 'Nope'; valid: Tuned fixed gait, Learned" in err and "a row has no" not in err
 
 
 def gait_rows(casadi=None, trials=20):

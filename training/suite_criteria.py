@@ -29,7 +29,7 @@ from typing import Any
 import yaml
 
 from quadctl.cli import ArgumentParser, command
-from quadctl.errors import UsageError
+from quadctl.errors import UnknownNameError, UsageError
 from quadctl.fileio import write_json_atomic
 from quadctl.suite import CASADI_ROW
 from quadctl.suite_criteria import casadi_markdown, check, check_casadi, markdown
@@ -63,6 +63,8 @@ def _cells(path: Path, check_rows: Callable[..., list], *args: Any) -> list:
     # a row without a field the criterion reads is bad input, not a traceback
     try:
         return check_rows(*args)
+    except UnknownNameError:
+        raise  # a controller the file has no rows of (a KeyError too): its own message
     except KeyError as exc:
         raise UsageError(f"{path}: a row has no {exc} (rows as training/evaluate_suite.py writes them)") from None
 
