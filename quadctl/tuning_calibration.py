@@ -174,8 +174,9 @@ def calibrated_gait(
     def affordable() -> bool:
         return spent[0] + per_candidate <= cfg.budget_s + 1e-9
 
-    def walk(settings: TuningConfig) -> dict:
-        params = tune_gait(robot, settings, ranges).params
+    def walk(settings: TuningConfig, params: GaitParams | None = None) -> dict:
+        # params: the NLP's solution for settings where the caller has it already
+        params = params if params is not None else tune_gait(robot, settings, ranges).params
         row, trials = evaluate_row(env.replace(gait=params), None, specs, cfg.seconds, "casadi", spec.kind)
         spent[0] += sum(t.duration for t in trials)
         entry = {
@@ -202,10 +203,10 @@ def calibrated_gait(
             settings = replace(settings, clearance=feasible_clearance(robot, settings, ranges, wanted))
         except InfeasibleGaitError:
             continue
-        plan = tune_gait(robot, settings, ranges).params.nominal_speed()
-        if plans and plan <= plans[-1]["nominal_speed"] + 1e-6:
+        plan = tune_gait(robot, settings, ranges).params
+        if plans and plan.nominal_speed() <= plans[-1]["nominal_speed"] + 1e-6:
             continue  # the plan is no faster: the joint speed no longer binds
-        plans.append(walk(settings))
+        plans.append(walk(settings, plan))
     if not history:
         raise InfeasibleGaitError(f"no feasible CasADi gait for {spec.kind} level {spec.level} at any velocity factor")
     # 2. the fastest plan not safe: bisection on the speed cap at its factor, between the fastest

@@ -22,14 +22,12 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import yaml
 
 from quadctl.cli import ArgumentParser, command
-from quadctl.errors import UnknownNameError, UsageError
+from quadctl.errors import UsageError
 from quadctl.fileio import write_json_atomic
 from quadctl.suite import CASADI_ROW
 from quadctl.suite_criteria import casadi_markdown, check, check_casadi, markdown
@@ -59,14 +57,21 @@ def calibration_shares(directory: Path) -> dict[tuple[str, int], float]:
     return shares
 
 
-def _cells(path: Path, check_rows: Callable[..., list], *args: Any) -> list:
-    # a row without a field the criterion reads is bad input, not a traceback
-    try:
-        return check_rows(*args)
-    except UnknownNameError:
-        raise  # a controller the file has no rows of (a KeyError too): its own message
-    except KeyError as exc:
-        raise UsageError(f"{path}: a row has no {exc} (rows as training/evaluate_suite.py writes them)") from None
+#: The fields of a row each check reads (training/evaluate_suite.py writes them all).
+ROW_FIELDS = ("controller", "kind", "level", "trials", "falls")
+CONTROLLER_FIELDS, CASADI_FIELDS = ("distance_mean", "completion_rate"), ("speed_mean",)
+
+
+def _require(path: Path, rows: list[dict], fields: tuple[str, ...]) -> None:
+    for row in rows:
+        for field in fields:
+            if field not in row:
+                raise UsageError(f"{path}: a row has no {field!r} (rows as training/evaluate_suite.py writes them)")
+
+
+def _count(label: str, cells: list) -> str:
+    met = sum(c.met for c in cells)
+    return f"{label}: {met} of {len(cells)} cells met" + (" (all)" if met == len(cells) else "")
 
 
 @command
@@ -90,25 +95,24 @@ def main(argv: list[str] | None = None) -> int:
         raise UsageError(f"{args.suite_json}: not a suite JSON with 'rows' ({exc!r})") from None
     if not isinstance(rows, list) or not all(isinstance(r, dict) for r in rows):
         raise UsageError(f"{args.suite_json}: 'rows' is not a list of mappings (one per controller, kind and level)")
+    _require(
+        args.suite_json,
+        rows,
+        ROW_FIELDS + (CONTROLLER_FIELDS if args.controller else ()) + (CASADI_FIELDS if args.casadi else ()),
+    )
     out = {}
     for name in args.controller:
-        cells = _cells(args.suite_json, check, rows, name)
+        cells = check(rows, name)
         out[name] = [{**c._asdict(), "ratio": c.ratio} for c in cells]
         print(f"## {name}\n\n{markdown(cells)}")
         for criterion in dict.fromkeys(c.criterion for c in cells):
-            of = [c for c in cells if c.criterion == criterion]
-            met = sum(c.met for c in of)
-            print(f"{criterion}: {met} of {len(of)} cells met" + (" (all)" if met == len(of) else ""))
+            print(_count(criterion, [c for c in cells if c.criterion == criterion]))
         print()
     if args.casadi:
-        cells = _cells(args.suite_json, check_casadi, rows, calibration_shares(args.casadi_gaits))
+        cells = check_casadi(rows, calibration_shares(args.casadi_gaits))
         # a share without a file is NaN in the cell, null in the JSON
         casadi = [{**c._asdict(), "share": None if math.isnan(c.share) else c.share, "ratio": c.ratio} for c in cells]
-        met = sum(c.met for c in cells)
-        print(
-            f"## {CASADI_ROW}\n\n{casadi_markdown(cells)}\ncasadi: {met} of {len(cells)} cells met"
-            + (" (all)" if met == len(cells) else "")
-        )
+        print(f"## {CASADI_ROW}\n\n{casadi_markdown(cells)}\n{_count('casadi', cells)}")
     if args.json is not None:
         record = {"suite": str(args.suite_json), "controllers": out}
         if args.casadi:
