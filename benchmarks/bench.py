@@ -18,6 +18,11 @@ Figures:
     ik_daqp_us_per_tick       every QP through qpsolvers/daqp, for comparison
     analytic_ik_us_per_tick   closed-form IK on the same targets (reference)
     ik_max_err_m              largest foot error of the QP IK on those reachable targets
+    batched_kinematics_us     the batched IK's leg kinematics (quadctl.batched.BatchedLegKinematics)
+                              of 128 configurations along the same trajectory in one NumPy pass
+    pinocchio_kinematics_us   the same 128 from Pinocchio, one LegKinematics update and the copies
+                              of its joint Jacobians and feet each, as the IK's fallback does
+                              (reference; the same bits)
     ik_extrapolate_max_err_m  the same with IKConfig(extrapolate=True)
     raw_mj_sim_s_per_wall_s   raw mj_step on the rough training world, replaying the baseline's controls
     baseline_sim_s_per_wall_s baseline controller + physics on the same world
@@ -48,6 +53,10 @@ Training throughput (section ``training``), side by side in one run:
                               (the IK's worst case: many bounded QPs) and zero actions (the trot)
     batched_controller_share  share of the batched env's wall time (PPO's initial actions) in its
                               controller: gaits and IK in one thread while the physics threads wait
+    batched_vs_raw_ratio_pinocchio, batched_controller_share_pinocchio  the same two with the IK's
+                              leg kinematics asked of Pinocchio per environment instead of the
+                              NumPy pass over all of them (the reference: bitwise the same
+                              trajectories)
 
 The suite's training environment (section ``suite``; ``--suite-config``, default the footholds
 policy's recipe ``training/experiments/curriculum_perceptive_z_fall_footholds.yaml``: height scan,
@@ -75,6 +84,7 @@ policy, with its import of torch checked):
 from __future__ import annotations
 
 import json
+import math
 import os
 import platform
 import statistics
@@ -93,7 +103,7 @@ from quadctl.envs import AdaptiveGaitEnv, EnvConfig, TerrainConfig
 from quadctl.fileio import write_json_atomic
 from quadctl.gait import GaitParams, TrotGait
 from quadctl.ik import IKConfig, WholeLegIK
-from quadctl.kinematics import forward_kinematics
+from quadctl.kinematics import LegKinematics, forward_kinematics
 from quadctl.robot import load_robot
 from quadctl.sim import Simulation
 from quadctl.worlds import load_world
@@ -136,6 +146,33 @@ def time_analytic(robot, targets: np.ndarray) -> float:
         analytic_ik(robot, target)
         times.append(time.perf_counter() - t)
     return statistics.median(times) * 1e6
+
+
+def time_kinematics(robot, targets: np.ndarray, n: int = 128, rounds: int = 200) -> tuple[float, float]:
+    """(NumPy pass, Pinocchio per configuration) in us for the leg kinematics of ``n``
+    configurations: the QP IK's solutions along ``targets``, medians over ``rounds``."""
+    from quadctl.batched.kinematics import BatchedLegKinematics
+
+    batched = BatchedLegKinematics.for_robot(robot)
+    if batched is None:  # not Pinocchio's to the bit here: the IK uses Pinocchio, nothing to time
+        return math.nan, math.nan
+    ik = WholeLegIK(robot, IKConfig())
+    q = np.array([ik.solve(t).q for t in targets[:n]])
+    q_cols = np.ascontiguousarray(q.T)
+    kin = LegKinematics(robot)
+    jac, feet = np.empty((6, 12, n)), np.empty((12, n))
+    numpy_times, pin_times = [], []
+    for _ in range(rounds):
+        t = time.perf_counter()
+        batched.compute(q_cols)
+        numpy_times.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        for e in range(n):
+            kin.update(q[e])
+            jac[:, :, e] = kin.joint_jacobians
+            feet[:, e] = kin.foot_positions().reshape(12)
+        pin_times.append(time.perf_counter() - t)
+    return statistics.median(numpy_times) * 1e6, statistics.median(pin_times) * 1e6
 
 
 def baseline_and_raw(robot, seconds: float) -> tuple[float, float]:
@@ -206,7 +243,12 @@ def env_speed(steps: int, seed: int) -> tuple[float, float, float, float, float]
 
 
 def batched_vs_raw(
-    n_envs: int, actions: str, steps: int = 100, seed: int = 0, config: EnvConfig | None = None
+    n_envs: int,
+    actions: str,
+    steps: int = 100,
+    seed: int = 0,
+    config: EnvConfig | None = None,
+    pinocchio_kinematics: bool = False,
 ) -> tuple[float, float, float]:
     """(batched env, raw mj_step replay on one core) in simulated seconds per wall second, and the
     share of the batched env's wall time spent in its controller (the gaits and the IK, in the
@@ -218,13 +260,16 @@ def batched_vs_raw(
     then replayed with plain ``mj_step`` in one thread, from the same states on the same models:
     the same physics, no controller, no sensors. (An environment that falls in the window resets,
     and its settling steps count against the batched figure only; its replay goes on stepping the
-    controls from the fallen state.)
+    controls from the fallen state.) ``pinocchio_kinematics``: the IK asks Pinocchio per
+    environment for its leg kinematics (the same bits, as before the NumPy pass).
     """
     from quadctl.envs.batched import BatchedWalkVecEnv
 
     if config is None:
         config = EnvConfig(terrain=TerrainConfig(world="train"), episode_seconds=60.0)
     venv = BatchedWalkVecEnv(config, n_envs)
+    if pinocchio_kinematics:
+        venv.controller.ik.batched_kinematics = None
     venv.seed(seed)
     venv.reset()
     rng = np.random.default_rng(seed)
@@ -380,6 +425,7 @@ def main(argv: list[str] | None = None) -> int:
             ex_us, ex_err, _, _ = time_ik(robot, targets, IKConfig(extrapolate=True))
             daqp_us, _, _, _ = time_ik(robot, targets, IKConfig(solver="daqp", closed_form=False))
             an_us = time_analytic(robot, targets)
+            kin_numpy_us, kin_pin_us = time_kinematics(robot, targets)
             record(
                 ik_us_per_tick=ik_us,
                 ik_osqp_us_per_tick=osqp_us,
@@ -391,6 +437,8 @@ def main(argv: list[str] | None = None) -> int:
                 ik_max_err_m=err,
                 ik_extrapolate_max_err_m=ex_err,
                 ik_vs_analytic_ratio=ik_us / an_us,
+                batched_kinematics_us=kin_numpy_us,
+                pinocchio_kinematics_us=kin_pin_us,
             )
         if "env" in sections:
             baseline, raw = baseline_and_raw(robot, args.seconds)
@@ -414,6 +462,7 @@ def main(argv: list[str] | None = None) -> int:
             ratios = {}
             for actions in ("ppo", "uniform", "zero"):
                 ratios[actions] = batched_vs_raw(128, actions, seed=r)
+            ratios["pinocchio"] = batched_vs_raw(128, "ppo", seed=r, pinocchio_kinematics=True)
             record(
                 ppo_steps_per_s_dummy=dummy,
                 ppo_steps_per_s_subproc=subproc,
@@ -427,6 +476,8 @@ def main(argv: list[str] | None = None) -> int:
                 batched_vs_raw_ratio_uniform=ratios["uniform"][0] / ratios["uniform"][1],
                 batched_vs_raw_ratio_zero=ratios["zero"][0] / ratios["zero"][1],
                 batched_controller_share=ratios["ppo"][2],
+                batched_vs_raw_ratio_pinocchio=ratios["pinocchio"][0] / ratios["pinocchio"][1],
+                batched_controller_share_pinocchio=ratios["pinocchio"][2],
             )
         if "suite" in sections:
             b, raw_b, _ = batched_vs_raw(128, "ppo", seed=r, config=suite_env)

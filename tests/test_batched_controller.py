@@ -67,10 +67,15 @@ def env_reset(scalars, batched, env_ids, rng=None):
     batched.reset(env_ids, stand.q_target, phase=phases)
 
 
-def make_pair(robot, n, params=None, scalar_tail=SCALAR_TAIL, **kwargs):
+def make_pair(robot, n, params=None, scalar_tail=SCALAR_TAIL, kinematics="numpy", **kwargs):
+    """n scalar controllers and the batched one, reset alike; ``kinematics`` "pinocchio" makes
+    the batched IK ask Pinocchio per environment instead of its NumPy kinematics."""
     per_env = params if isinstance(params, list) else [params] * n
     scalars = [AdaptiveController(robot, params=p, **kwargs) for p in per_env]
     batched = BatchedAdaptiveController(robot, n, params=params, scalar_tail=scalar_tail, **kwargs)
+    assert batched.ik.batched_kinematics is not None  # the NumPy kinematics is Pinocchio's here
+    if kinematics == "pinocchio":
+        batched.ik.batched_kinematics = None
     env_reset(scalars, batched, list(range(n)))
     return scalars, batched
 
@@ -86,9 +91,11 @@ def step_both(scalars, batched, deltas, residuals, rpy):
     return out
 
 
-# Scalar tails: 0 keeps every IK iteration vectorised, 2 mixes both, 8 hands most of them over.
+# Scalar tails: 0 keeps every IK iteration vectorised, 2 mixes both, 8 hands most of them over;
+# the kinematics from the NumPy pass (the default) or from Pinocchio per environment.
+@pytest.mark.parametrize("kinematics", ["numpy", "pinocchio"])
 @pytest.mark.parametrize("scalar_tail", [0, 2, SCALAR_TAIL])
-def test_random_run_equals_scalar_controllers(robot, scalar_tail):
+def test_random_run_equals_scalar_controllers(robot, scalar_tail, kinematics):
     """300 ticks of random actions, tilt and a yaw drifting through +-pi, with mid-run resets:
     every output and the state agree bit for bit, and every branch of the pipeline is visited."""
     rng = np.random.default_rng(7)
@@ -102,7 +109,14 @@ def test_random_run_equals_scalar_controllers(robot, scalar_tail):
         GaitParams(cycle_time=0.3),
     ]
     scalars, batched = make_pair(
-        robot, n, params, scalar_tail=scalar_tail, attitude_gain=0.7, heading_gain=0.3, max_stride_delta=0.03
+        robot,
+        n,
+        params,
+        scalar_tail=scalar_tail,
+        kinematics=kinematics,
+        attitude_gain=0.7,
+        heading_gain=0.3,
+        max_stride_delta=0.03,
     )
     ranges = GaitRanges()
     lo, hi = ranges.lows(), ranges.highs()
@@ -138,13 +152,15 @@ def test_random_run_equals_scalar_controllers(robot, scalar_tail):
     assert seen["wrap"] and seen["zero_stroke"] and seen["swing"], seen
 
 
+@pytest.mark.parametrize("kinematics", ["numpy", "pinocchio"])
 @pytest.mark.parametrize("scalar_tail", [0, 2, SCALAR_TAIL])
-def test_active_bounds_reach_each_environments_backend(robot, scalar_tail):
+def test_active_bounds_reach_each_environments_backend(robot, scalar_tail, kinematics):
     """Residuals of 8 cm and body heights at the range limits put targets out of reach or joints
-    at their limits: the QPs with an active bound go to OSQP, and the results still agree."""
+    at their limits: the QPs with an active bound go to OSQP (each environment's Pinocchio object
+    brought to its configuration first), and the results still agree."""
     rng = np.random.default_rng(3)
     n = 5
-    scalars, batched = make_pair(robot, n, residual_scale=0.08, scalar_tail=scalar_tail)
+    scalars, batched = make_pair(robot, n, residual_scale=0.08, scalar_tail=scalar_tail, kinematics=kinematics)
     backend_solves = 0
     statuses = set()
     for t in range(60):

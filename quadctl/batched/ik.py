@@ -10,11 +10,17 @@ the Jacobian columns ``v + w x p``, the per-leg damping, the 3x3 Cholesky step o
 environment that stops (converged, stationary, QP failure) keeps its row frozen while the others
 go on, so each stops at the iteration where its scalar twin would.
 
+The forward kinematics and joint Jacobians of the environments still iterating come from
+:class:`quadctl.batched.kinematics.BatchedLegKinematics` in one NumPy pass, Pinocchio's to the
+bit (checked on the robot at construction); where that check fails or the model is not supported,
+one :class:`quadctl.kinematics.LegKinematics` (one Pinocchio data object) per environment fills
+the same (6, 12, N) and (12, N) buffers, its ``data.J`` and foot translations copied after every
+update. Each environment's Pinocchio object is brought to the buffers' configuration only where
+the scalar code needs it: before a QP goes to the backend (its leg Jacobian blocks) and before the
+scalar tail.
+
 Per environment, in Python, stay what cannot be vectorised bitwise:
 
-- the forward kinematics and Jacobians: one :class:`quadctl.kinematics.LegKinematics` (one
-  Pinocchio data object) per environment, whose ``data.J`` and foot translations are copied into
-  (N, 6, 12) and (N, 4, 3) buffers after every update;
 - the QPs with an active bound (or a non-positive pivot): built by :func:`quadctl.ik.build_qp` as
   the scalar solver builds them and solved by that environment's own persistent backend, because
   OSQP's warm start makes an answer depend on the backend's history.
@@ -36,6 +42,7 @@ from typing import NamedTuple
 import numpy as np
 
 from quadctl.batched.indexing import env_indices
+from quadctl.batched.kinematics import BatchedLegKinematics
 from quadctl.errors import ConfigError, IKInputError
 from quadctl.ik import NV, IKConfig, QPBackend, build_qp, gauss_newton, make_backend
 from quadctl.kinematics import LegKinematics
@@ -184,6 +191,9 @@ class BatchedWholeLegIK:
             (a persistent OSQP problem by default).
         scalar_tail: when at most this many environments are still iterating, they finish in the
             scalar loop (same results, bitwise; 0 keeps every iteration vectorised).
+        batched_kinematics: compute the kinematics with :class:`BatchedLegKinematics` where it is
+            Pinocchio's to the bit on this robot (:attr:`batched_kinematics` says whether it is
+            used); False always asks Pinocchio per environment.
     """
 
     def __init__(
@@ -193,6 +203,7 @@ class BatchedWholeLegIK:
         config: IKConfig | None = None,
         backend_factory: Callable[[], QPBackend] | None = None,
         scalar_tail: int = SCALAR_TAIL,
+        batched_kinematics: bool = True,
     ) -> None:
         if not (isinstance(n_envs, (int, np.integer)) and n_envs >= 1):
             raise ConfigError("BatchedWholeLegIK", "n_envs", n_envs, "integer >= 1")
@@ -235,9 +246,15 @@ class BatchedWholeLegIK:
             )
             for e, kin in enumerate(self.kinematics)
         ]
+        #: The NumPy kinematics, or None where Pinocchio is asked per environment.
+        self.batched_kinematics = BatchedLegKinematics.for_robot(robot) if batched_kinematics else None
+        # The configuration the buffers' column e holds, and whether kinematics[e] (Pinocchio) is
+        # behind it (only ever with the NumPy kinematics).
+        self._q_buffers = np.zeros((n, NV))
+        self._pin_behind = np.zeros(n, dtype=bool)
         self._q_warm = np.zeros((n, NV))
         self._has_warm = np.zeros(n, dtype=bool)
-        self._kin_at_warm = np.zeros(n, dtype=bool)  # kinematics[e] holds the state at _q_warm[e]
+        self._kin_at_warm = np.zeros(n, dtype=bool)  # the buffers hold the state at _q_warm[e]
 
     def reset(self, env_ids: Sequence[int] | np.ndarray | None = None, q: np.ndarray | None = None) -> None:
         """Forget the warm starts of ``env_ids`` (all when None), or set them to ``q`` (n, 12)
@@ -252,8 +269,17 @@ class BatchedWholeLegIK:
 
     def _update(self, env_ids: list[int], q_rows: np.ndarray | None, rows: list[int]) -> None:
         """Kinematics of environment ``env_ids[i]`` at ``q_rows[rows[i]]`` (12,), into the buffers
-        (``q_rows`` None: copy the kinematics each environment already holds)."""
+        (``q_rows`` None: copy the kinematics each environment's Pinocchio object already holds)."""
+        if q_rows is not None and self.batched_kinematics is not None:
+            q_new = q_rows[rows]
+            jac, p_feet = self.batched_kinematics.compute(np.ascontiguousarray(q_new.T))
+            self._J[:, :, env_ids] = jac
+            self._P[:, env_ids] = p_feet
+            self._q_buffers[env_ids] = q_new
+            self._pin_behind[env_ids] = True
+            return
         copies = self._copies
+        self._pin_behind[env_ids] = False
         for e, r in zip(env_ids, rows, strict=True):
             update, j_buf, j_live, p0, p1, p2, p3, t0, t1, t2, t3 = copies[e]
             if q_rows is not None:
@@ -263,6 +289,12 @@ class BatchedWholeLegIK:
             p1[...] = t1
             p2[...] = t2
             p3[...] = t3
+
+    def _pinocchio_at_buffers(self, env: int) -> None:
+        """Bring environment ``env``'s Pinocchio object to the configuration its buffers hold."""
+        if self._pin_behind[env]:
+            self.kinematics[env].update(self._q_buffers[env])
+            self._pin_behind[env] = False
 
     def solve(self, p_feet_target: np.ndarray, env_ids: Sequence[int] | np.ndarray | None = None) -> BatchedIKResult:
         """Joint angles placing the feet of environments ``env_ids`` (all when None) at
@@ -366,6 +398,7 @@ class BatchedWholeLegIK:
         cfg = self.config
         for r in rows:
             env = int(ids[r])
+            self._pinocchio_at_buffers(env)
             res = gauss_newton(
                 self.kinematics[env],
                 self.backends[env],
@@ -395,6 +428,7 @@ class BatchedWholeLegIK:
     ) -> str | None:
         """Solve problem ``r`` (environment ``env``) by its backend, as the scalar IK does, into
         ``x[:, r]``. None when solved; otherwise the solver's status (the backend is then reset)."""
+        self._pinocchio_at_buffers(env)
         # Fresh contiguous arrays, as the scalar IK passes: build_qp's small matmuls must take
         # the same code path for the same rounding.
         problem = build_qp(

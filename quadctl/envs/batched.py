@@ -6,10 +6,10 @@ configuration: fed the same reset seeds and actions, its observations, rewards, 
 truncations are bitwise the single environment's (``tests/test_batched_env.py``). What differs is
 how the work is done:
 
-- the controllers' per-tick math (action split, gait, heading hold, levelling, closed-form IK) runs
-  vectorised across environments and legs (:class:`quadctl.batched.BatchedAdaptiveController`);
-  per environment stay the Pinocchio kinematics calls and the QPs with an active bound (each
-  environment's own OSQP problem);
+- the controllers' per-tick math (action split, gait, heading hold, levelling, closed-form IK and
+  its leg kinematics) runs vectorised across environments and legs
+  (:class:`quadctl.batched.BatchedAdaptiveController`); per environment stay the QPs with an
+  active bound (each environment's own OSQP problem) and the IK's scalar tail;
 - the physics of the N environments (``mj_step`` substeps, then the sensor read's
   ``mj_forward``) runs on a pool of threads, one contiguous chunk of environments each: MuJoCo's
   bindings release the GIL inside ``mj_step``, so the chunks run on separate cores;
