@@ -73,7 +73,8 @@ def make_pair(robot, n, params=None, scalar_tail=SCALAR_TAIL, kinematics="numpy"
     per_env = params if isinstance(params, list) else [params] * n
     scalars = [AdaptiveController(robot, params=p, **kwargs) for p in per_env]
     batched = BatchedAdaptiveController(robot, n, params=params, scalar_tail=scalar_tail, **kwargs)
-    assert batched.ik.batched_kinematics is not None  # the NumPy kinematics is Pinocchio's here
+    if kwargs.get("ik_config") is None or kwargs["ik_config"].closed_form:
+        assert batched.ik.batched_kinematics is not None  # the NumPy kinematics is Pinocchio's here
     if kinematics == "pinocchio":
         batched.ik.batched_kinematics = None
     env_reset(scalars, batched, list(range(n)))
@@ -179,6 +180,7 @@ def test_every_qp_through_the_backend_equals_scalar(robot):
     rng = np.random.default_rng(4)
     n = 4
     scalars, batched = make_pair(robot, n, ik_config=IKConfig(closed_form=False))
+    assert batched.ik.batched_kinematics is None  # each QP needs its environment's Pinocchio object
     for _ in range(25):
         a = rng.uniform(-1, 1, (n, 16))
         out = step_both(scalars, batched, a[:, :4] * DELTA_SCALES, a[:, 4:] * 0.01, rng.normal(0, 0.05, (n, 3)))

@@ -6,6 +6,7 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from quadctl.batched.kinematics import BatchedLegKinematics
@@ -86,3 +87,32 @@ def test_a_leg_that_is_not_a_chain_is_not_supported(robot):
     with pytest.raises(ModelStructureError, match="hangs from"):
         BatchedLegKinematics(shuffled)
     assert BatchedLegKinematics.for_robot(shuffled) is None
+
+
+def test_a_negative_zero_in_a_placement_keeps_its_sign(robot):
+    """Hip placements with z = -0.0 (Pinocchio keeps the sign on the trunk's joints, whose world
+    placement is their placement): still Pinocchio's to the bit, so the NumPy pass is kept."""
+    model = pin.Model(robot.pin_model)
+    for name in robot.joint_names[0::3]:
+        placement = model.jointPlacements[model.getJointId(name)]
+        t = placement.translation.copy()
+        t[2] = -0.0
+        placement.translation = t
+        model.jointPlacements[model.getJointId(name)] = placement
+    signed = SimpleNamespace(
+        **{
+            k: getattr(robot, k)
+            for k in (
+                "joint_names",
+                "pin_foot_frame_ids",
+                "pin_joint_ids",
+                "pin_joint_vids",
+                "q_min",
+                "q_max",
+                "q_nominal",
+            )
+        },
+        pin_model=model,
+    )
+    assert np.signbit(model.jointPlacements[model.getJointId(robot.joint_names[0])].translation[2])
+    assert BatchedLegKinematics.for_robot(signed) is not None

@@ -192,8 +192,9 @@ class BatchedWholeLegIK:
         scalar_tail: when at most this many environments are still iterating, they finish in the
             scalar loop (same results, bitwise; 0 keeps every iteration vectorised).
         batched_kinematics: compute the kinematics with :class:`BatchedLegKinematics` where it is
-            Pinocchio's to the bit on this robot (:attr:`batched_kinematics` says whether it is
-            used); False always asks Pinocchio per environment.
+            Pinocchio's to the bit on this robot and the QPs have closed-form steps
+            (:attr:`batched_kinematics` says whether it is used); False always asks Pinocchio per
+            environment.
     """
 
     def __init__(
@@ -228,9 +229,9 @@ class BatchedWholeLegIK:
         self._q_max_col = self._q_max[:, None]
         # WholeLegIK's cold start: the mid-range configuration, clipped the way its _clip does.
         self._q_cold = np.minimum(np.maximum(robot.q_nominal(), self._q_min), self._q_max)
-        # Each environment's kinematics at its current configuration, environments last: after
-        # each update, Pinocchio's live views (the joint Jacobians and the foot translations) are
-        # copied into column e of these.
+        # Each environment's kinematics at its current configuration, environments last: column e
+        # is written by the NumPy pass, or (Pinocchio per environment, and after the scalar tail)
+        # copied from Pinocchio's live views (the joint Jacobians and the foot translations).
         self._J = np.zeros((6, NV, n))
         self._P = np.zeros((NV, n))
         foot_ids = [int(i) for i in robot.pin_foot_frame_ids]
@@ -246,8 +247,11 @@ class BatchedWholeLegIK:
             )
             for e, kin in enumerate(self.kinematics)
         ]
-        #: The NumPy kinematics, or None where Pinocchio is asked per environment.
-        self.batched_kinematics = BatchedLegKinematics.for_robot(robot) if batched_kinematics else None
+        #: The NumPy kinematics, or None where Pinocchio is asked per environment. Not with
+        #: ``closed_form=False``: every QP then goes to the backend, which needs each
+        #: environment's Pinocchio object at every iteration anyway.
+        use = batched_kinematics and cfg.closed_form
+        self.batched_kinematics = BatchedLegKinematics.for_robot(robot) if use else None
         # The configuration the buffers' column e holds, and whether kinematics[e] (Pinocchio) is
         # behind it (only ever with the NumPy kinematics).
         self._q_buffers = np.zeros((n, NV))
@@ -394,7 +398,8 @@ class BatchedWholeLegIK:
         failures: dict[int, str],
     ) -> None:
         """Finish problems ``rows`` with the scalar iterations, from where the vectorised loop left
-        them (each environment's kinematics is at its ``q``), writing their end state back."""
+        them (each environment's buffers are at its ``q``; its Pinocchio object is brought there
+        first), writing their end state back."""
         cfg = self.config
         for r in rows:
             env = int(ids[r])

@@ -4,24 +4,30 @@
 (``computeJointJacobians`` and ``updateFramePlacements``, then copies of its live views): about
 4 us per environment, called two to three times per environment and controller tick by the batched
 IK. :class:`BatchedLegKinematics` computes the same quantities for all of them with NumPy, the
-four legs and the n configurations in each array operation, in Pinocchio's own arithmetic:
+four legs and the n configurations in each array operation:
 
-- a revolute joint about axis ``a`` at angle ``q`` is the rotation with ``cos q`` and ``sin q``
-  (``-sin q`` above the diagonal of the plane it turns) and ``1`` on the axis;
+- a revolute joint about axis ``a`` at angle ``q`` is the rotation with ``cos q`` on the diagonal
+  of the plane ``(i, j)`` it turns (``(y, z)``, ``(z, x)`` or ``(x, y)``), ``-sin q`` at
+  ``(i, j)``, ``sin q`` at ``(j, i)`` and ``1`` on the axis;
 - the joint's placement in its parent, ``liMi = placement * M(q)``: ``R = R_p @ R(q)``, ``p = p_p``;
 - its world placement, ``oMi = oMi[parent] * liMi``: ``R = R_parent @ R_l``,
   ``p = p_parent + R_parent @ p_l``, or ``liMi`` itself on the trunk (the model has a fixed base);
 - its Jacobian column (world frame), ``(p x w, w)`` with ``w`` the axis column of ``R``;
 - each foot at ``p + R @ p_f`` of its leg's last joint, ``p_f`` the foot frame's translation.
 
-Every 3x3 product is Eigen's, ``a0 * b0 + a1 * b1 + a2 * b2`` left to right, and every cross
-product ``a1 * b2 - a2 * b1`` (and its cyclic shifts). Whether the result is Pinocchio's to the
-last bit (the sign of a zero included) also depends on the platform's ``sin`` and ``cos`` and on
-how the Pinocchio wheel was compiled, so :meth:`BatchedLegKinematics.for_robot` checks it on the
-robot itself at construction (seeded random configurations within the joint limits, plus the
-zero, nominal and limit configurations) and returns None where it is not exact, or where the
-model is not four chains of three revolute joints about x, y or z with the same axis at each
-depth; callers then keep Pinocchio (:class:`quadctl.batched.BatchedWholeLegIK` does).
+Each 3x3 product is summed ``a0 * b0 + a1 * b1 + a2 * b2``, left to right. That is not how
+Pinocchio and Eigen evaluate every product (on this machine's wheel Eigen sums the third row of a
+matrix-vector product the other way round, and Pinocchio builds one column of a revolute joint's
+rotation as the cross product of the other two), so the bits agree only where the model makes
+the order irrelevant: where no sum has more than two nonzero terms, as with joint placements
+without rotation and axis-aligned joints (quadctl's robot, Go1 and Solo12). Whether the result is
+Pinocchio's to the last bit (the sign of a zero included, and the platform's ``sin`` and ``cos``)
+is therefore checked on the robot itself: :meth:`BatchedLegKinematics.for_robot` compares seeded
+random configurations within the joint limits, plus the zero, nominal and limit configurations,
+and returns None where any differs, or where the model is not four chains of three revolute
+joints about x, y or z with the same axis at each depth; callers then keep Pinocchio
+(:class:`quadctl.batched.BatchedWholeLegIK` does). A robot with, say, three nonzero components in
+a foot offset gets None and Pinocchio's per-environment path: slower, never different.
 """
 
 from __future__ import annotations
@@ -133,7 +139,7 @@ class BatchedLegKinematics:
             r_p, p_p = self._placement_rotations[d], self._placement_translations[d]
             r_local = _matmul(r_p, r_joint)
             if rot is None:  # on the trunk: oMi = liMi
-                rot, pos = r_local, np.broadcast_to(p_p, (3, 4, n)) + 0.0
+                rot, pos = r_local, np.array(np.broadcast_to(p_p, (3, 4, n)))  # a copy: -0.0 stays
             else:
                 pos = pos + _matvec(rot, p_p)
                 rot = _matmul(rot, r_local)
