@@ -53,10 +53,13 @@ Training throughput (section ``training``), side by side in one run:
                               (the IK's worst case: many bounded QPs) and zero actions (the trot)
     batched_controller_share  share of the batched env's wall time (PPO's initial actions) in its
                               controller: gaits and IK in one thread while the physics threads wait
-    batched_vs_raw_ratio_pinocchio, batched_controller_share_pinocchio  the same two with the IK's
-                              leg kinematics asked of Pinocchio per environment instead of the
-                              NumPy pass over all of them (the reference: bitwise the same
-                              trajectories)
+    batched_step_ms, batched_controller_ms  median wall time of one step of that batched env
+                              (PPO's initial actions) and of its controller in it, stepped in turn
+                              with a twin whose IK asks Pinocchio per environment for the leg
+                              kinematics instead of the NumPy pass (the same seeds and actions:
+                              the observations are checked equal at every step)
+    batched_step_ms_pinocchio, batched_controller_ms_pinocchio  the twin's (the reference)
+    batched_kinematics_step_gain  batched_step_ms_pinocchio / batched_step_ms
 
 The suite's training environment (section ``suite``; ``--suite-config``, default the footholds
 policy's recipe ``training/experiments/curriculum_perceptive_z_fall_footholds.yaml``: height scan,
@@ -243,12 +246,7 @@ def env_speed(steps: int, seed: int) -> tuple[float, float, float, float, float]
 
 
 def batched_vs_raw(
-    n_envs: int,
-    actions: str,
-    steps: int = 100,
-    seed: int = 0,
-    config: EnvConfig | None = None,
-    pinocchio_kinematics: bool = False,
+    n_envs: int, actions: str, steps: int = 100, seed: int = 0, config: EnvConfig | None = None
 ) -> tuple[float, float, float]:
     """(batched env, raw mj_step replay on one core) in simulated seconds per wall second, and the
     share of the batched env's wall time spent in its controller (the gaits and the IK, in the
@@ -260,16 +258,13 @@ def batched_vs_raw(
     then replayed with plain ``mj_step`` in one thread, from the same states on the same models:
     the same physics, no controller, no sensors. (An environment that falls in the window resets,
     and its settling steps count against the batched figure only; its replay goes on stepping the
-    controls from the fallen state.) ``pinocchio_kinematics``: the IK asks Pinocchio per
-    environment for its leg kinematics (the same bits, as before the NumPy pass).
+    controls from the fallen state.)
     """
     from quadctl.envs.batched import BatchedWalkVecEnv
 
     if config is None:
         config = EnvConfig(terrain=TerrainConfig(world="train"), episode_seconds=60.0)
     venv = BatchedWalkVecEnv(config, n_envs)
-    if pinocchio_kinematics:
-        venv.controller.ik.batched_kinematics = None
     venv.seed(seed)
     venv.reset()
     rng = np.random.default_rng(seed)
@@ -315,6 +310,52 @@ def batched_vs_raw(
             mujoco.mj_step(m, d, nstep=substeps)
     raw = steps * n_envs * substeps * float(models[0].opt.timestep) / (time.perf_counter() - t)
     return batched, raw, in_controller[0] / wall
+
+
+def kinematics_twins(n_envs: int = 128, steps: int = 200, seed: int = 0) -> dict[str, float]:
+    """Median milliseconds per step, and in its controller, of a batched environment (rough
+    training world, PPO's initial actions) and of its twin whose IK asks Pinocchio per environment
+    for the leg kinematics; the two take turns step by step (which one first alternates), with
+    the same seeds and actions, so that the machine's load falls on both alike. The first 20
+    steps are not timed. Raises RuntimeError if their observations ever differ."""
+    from quadctl.envs.batched import BatchedWalkVecEnv
+
+    config = EnvConfig(terrain=TerrainConfig(world="train"), episode_seconds=60.0)
+    twins = {"": BatchedWalkVecEnv(config, n_envs), "_pinocchio": BatchedWalkVecEnv(config, n_envs)}
+    twins["_pinocchio"].controller.ik.batched_kinematics = None
+    step_s = {k: [] for k in twins}
+    controller_s = {k: [] for k in twins}
+    for key, venv in twins.items():
+        venv.seed(seed)
+        venv.reset()
+        controller_step = venv.controller.step
+
+        def timed_step(*args, _step=controller_step, _key=key, **kwargs):
+            t0 = time.perf_counter()
+            out = _step(*args, **kwargs)
+            controller_s[_key][-1] += time.perf_counter() - t0
+            return out
+
+        venv.controller.step = timed_step
+    rng = np.random.default_rng(seed)
+    acts = np.clip(rng.normal(0.0, float(np.exp(-0.5)), (steps + 20, n_envs, config.action_dim)), -1, 1)
+    for k, a in enumerate(acts.astype(np.float32)):
+        obs = {}
+        for key in ("", "_pinocchio") if k % 2 else ("_pinocchio", ""):
+            controller_s[key].append(0.0)
+            t = time.perf_counter()
+            obs[key] = twins[key].step(a)[0]
+            step_s[key].append(time.perf_counter() - t)
+        if not np.array_equal(obs[""], obs["_pinocchio"]):
+            raise RuntimeError(f"the twins' observations differ at step {k}")
+    for venv in twins.values():
+        venv.close()
+    out = {}
+    for key in twins:
+        out[f"batched_step_ms{key}"] = 1e3 * statistics.median(step_s[key][20:])
+        out[f"batched_controller_ms{key}"] = 1e3 * statistics.median(controller_s[key][20:])
+    out["batched_kinematics_step_gain"] = out["batched_step_ms_pinocchio"] / out["batched_step_ms"]
+    return out
 
 
 def terrain_speed(repeat: int, fields: int = 5) -> dict[str, float]:
@@ -462,7 +503,6 @@ def main(argv: list[str] | None = None) -> int:
             ratios = {}
             for actions in ("ppo", "uniform", "zero"):
                 ratios[actions] = batched_vs_raw(128, actions, seed=r)
-            ratios["pinocchio"] = batched_vs_raw(128, "ppo", seed=r, pinocchio_kinematics=True)
             record(
                 ppo_steps_per_s_dummy=dummy,
                 ppo_steps_per_s_subproc=subproc,
@@ -476,9 +516,8 @@ def main(argv: list[str] | None = None) -> int:
                 batched_vs_raw_ratio_uniform=ratios["uniform"][0] / ratios["uniform"][1],
                 batched_vs_raw_ratio_zero=ratios["zero"][0] / ratios["zero"][1],
                 batched_controller_share=ratios["ppo"][2],
-                batched_vs_raw_ratio_pinocchio=ratios["pinocchio"][0] / ratios["pinocchio"][1],
-                batched_controller_share_pinocchio=ratios["pinocchio"][2],
             )
+            record(**kinematics_twins(seed=r))
         if "suite" in sections:
             b, raw_b, _ = batched_vs_raw(128, "ppo", seed=r, config=suite_env)
             record(

@@ -8,6 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import load_script
 
 from quadctl.batched.kinematics import BatchedLegKinematics
 from quadctl.errors import ModelStructureError
@@ -116,3 +117,25 @@ def test_a_negative_zero_in_a_placement_keeps_its_sign(robot):
     )
     assert np.signbit(model.jointPlacements[model.getJointId(robot.joint_names[0])].translation[2])
     assert BatchedLegKinematics.for_robot(signed) is not None
+
+
+def test_the_benchmarks_twins_step_the_same_observations(monkeypatch):
+    """``bench.py``'s twins (NumPy kinematics, Pinocchio per environment) step the rough world
+    with the same seeds and actions and report positive times (a short run of 4 environments);
+    their observations are compared at every step: a NumPy pass one ulp off after its check makes
+    the function raise."""
+    bench = load_script("benchmarks/bench.py")
+    out = bench.kinematics_twins(n_envs=4, steps=5)
+    keys = ["batched_step_ms", "batched_controller_ms", "batched_step_ms_pinocchio", "batched_controller_ms_pinocchio"]
+    assert all(out[k] > 0 for k in keys)
+    assert out["batched_kinematics_step_gain"] == out["batched_step_ms_pinocchio"] / out["batched_step_ms"]
+    compute = BatchedLegKinematics.compute
+
+    def one_ulp_off(self, q):
+        jac, p_feet = compute(self, q)
+        return jac, np.nextafter(p_feet, np.inf)
+
+    monkeypatch.setattr(BatchedLegKinematics, "compute", one_ulp_off)
+    monkeypatch.setattr(BatchedLegKinematics, "matches_pinocchio", lambda self, q: True)
+    with pytest.raises(RuntimeError, match="observations differ"):
+        bench.kinematics_twins(n_envs=4, steps=5)
