@@ -12,8 +12,9 @@ go on, so each stops at the iteration where its scalar twin would.
 
 The forward kinematics and joint Jacobians of the environments still iterating come from
 :class:`quadctl.batched.kinematics.BatchedLegKinematics` in one NumPy pass, Pinocchio's to the
-bit (checked on the robot at construction); where that check fails or the model is not supported,
-one :class:`quadctl.kinematics.LegKinematics` (one Pinocchio data object) per environment fills
+bit (checked on the robot at construction); where that check fails, the model is not supported
+or every QP goes to the backend (``closed_form=False``), one
+:class:`quadctl.kinematics.LegKinematics` (one Pinocchio data object) per environment fills
 the same (6, 12, N) and (12, N) buffers, its ``data.J`` and foot translations copied after every
 update. Each environment's Pinocchio object is brought to the buffers' configuration only where
 the scalar code needs it: before a QP goes to the backend (its leg Jacobian blocks) and before the
