@@ -40,7 +40,7 @@ from quadctl.robot import Robot
 
 #: Pinocchio's revolute joint models and their axes.
 _AXES = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2}
-#: Configurations per :meth:`BatchedLegKinematics.matches_pinocchio` check (besides the special ones).
+#: Random configurations of the :meth:`BatchedLegKinematics.for_robot` check (besides the special ones).
 CHECK_SAMPLES = 256
 
 
@@ -153,10 +153,10 @@ class BatchedLegKinematics:
 
 
 def _matmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a @ b`` of stacked 3x3 matrices (3, 3, ...), each entry summed as Eigen sums it."""
+    """``a @ b`` of stacked 3x3 matrices (3, 3, ...), each entry summed left to right."""
     return a[:, 0, None] * b[None, 0] + a[:, 1, None] * b[None, 1] + a[:, 2, None] * b[None, 2]
 
 
 def _matvec(a: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """``a @ v`` of stacked 3x3 matrices (3, 3, ...) and vectors (3, ...), summed as Eigen sums it."""
+    """``a @ v`` of stacked 3x3 matrices (3, 3, ...) and vectors (3, ...), summed left to right."""
     return a[:, 0] * v[0] + a[:, 1] * v[1] + a[:, 2] * v[2]
