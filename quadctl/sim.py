@@ -25,6 +25,7 @@ _DIVERGENCE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQPOS,
 )
 _DIVERGENCE_INDEX = tuple(int(w) for w in _DIVERGENCE_WARNINGS)
+_SENSOR_BIT = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 
 
 class SensorReading(NamedTuple):
@@ -60,6 +61,19 @@ class SensorReading(NamedTuple):
 PACKED_SIZE = 65
 
 
+def finish_packed(rows: np.ndarray) -> None:
+    """Turn (n, 65) rows of :meth:`Simulation.read_raw` into :attr:`SensorReading.packed`'s values,
+    in place: each trunk quaternion divided by its norm and each touch force compared with
+    :data:`CONTACT_FORCE_THRESHOLD` (1.0 above it, else 0.0), with :meth:`Simulation.read`'s
+    arithmetic (the squares summed left to right, then one square root and one division per
+    component), so every row carries the bits that ``read`` gives for it."""
+    q = rows[:, 3:7]
+    norm = np.sqrt(q[:, 0] * q[:, 0] + q[:, 1] * q[:, 1] + q[:, 2] * q[:, 2] + q[:, 3] * q[:, 3])
+    q /= norm[:, None]
+    touch = rows[:, 61:65]
+    np.greater(touch, CONTACT_FORCE_THRESHOLD, out=touch, casting="unsafe")
+
+
 def rpy_from_quat(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
     """Roll, pitch, yaw [rad] (ZYX convention) of the quaternion ``w + xi + yj + zk``."""
     roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
@@ -87,6 +101,12 @@ class Simulation:
         reuse_forward: let the first physics step after :meth:`read` reuse that read's forward
             pass (``mj_step2`` instead of ``mj_step``, bitwise the same result, see :meth:`step`);
             False always runs plain ``mj_step``. A public attribute, so it can be switched later.
+        skip_inner_sensors: run every physics step of a :meth:`step` call but its last with
+            MuJoCo's sensors disabled (``mjDSBL_SENSOR``; about 4 % of a step on the rough world):
+            the state and, after the call, ``data.sensordata`` are bit for bit those of plain
+            stepping; only the sensor values of the inner steps, which nothing reads, are not
+            computed. The model's flag is set and restored within the call, so one model must
+            not be stepped by two threads at once (no quadctl code does). A public attribute.
     """
 
     def __init__(
@@ -96,6 +116,7 @@ class Simulation:
         heightfield: Heightfield | None = None,
         substeps_per_control: int = 5,
         reuse_forward: bool = True,
+        skip_inner_sensors: bool = True,
     ) -> None:
         if not (isinstance(substeps_per_control, int) and substeps_per_control >= 1):
             raise ConfigError("Simulation", "substeps_per_control", substeps_per_control, "integer >= 1")
@@ -105,6 +126,7 @@ class Simulation:
         self.heightfield = heightfield
         self.substeps = substeps_per_control
         self.reuse_forward = bool(reuse_forward)
+        self.skip_inner_sensors = bool(skip_inner_sensors)
         #: Physics steps that reused a read's forward pass (since construction).
         self.forward_reuses = 0
         names = robot.mj
@@ -136,6 +158,10 @@ class Simulation:
         if self._packed_adr.shape != (PACKED_SIZE,):  # pragma: no cover - fixed by the names above
             raise ModelStructureError(f"sensor layout has {self._packed_adr.size} values; expected {PACKED_SIZE}")
         self._warning_number = self.data.warning.number  # live view of MuJoCo's warning counters
+        # Live views and MuJoCo's options, held: each attribute access of the bindings costs about
+        # as much as the operation it serves (a step runs these a few times per controller tick).
+        self._opt = model.opt
+        self._qpos, self._qvel, self._sensordata = self.data.qpos, self.data.qvel, self.data.sensordata
         self._foot_sites = [self._id(mujoco.mjtObj.mjOBJ_SITE, f) for f in names.foot_sites]
         self.diverged_reason: str | None = None
         self._stale = True
@@ -216,24 +242,38 @@ class Simulation:
         if self.diverged_reason is not None:
             raise SimulationDivergedError(f"already diverged ({self.diverged_reason}); reset first", self.time)
         n = self.substeps if nstep is None else nstep
-        d = self.data
-        if n >= 1 and self.reuse_forward and self._state_at_forward is not None:
-            if d.qpos.tobytes() + d.qvel.tobytes() == self._state_at_forward:
-                # read() ran mj_forward at this very state, and the new controls only enter at the
-                # actuation stage: mj_step2 finishes the first step from there (bitwise the same
-                # as mj_step, without recomputing collisions and the velocity stage).
-                mujoco.mj_step2(self.model, d)
-                self.forward_reuses += 1
-                n -= 1
-            self._state_at_forward = None
+        m, d, opt, qpos, qvel = self.model, self.data, self._opt, self._qpos, self._qvel
+        # Every substep but the last runs with MuJoCo's sensors disabled: no step reads what they
+        # would write (the last one overwrites all of sensordata), and sensors
+        # are outputs only, so the state evolves bit for bit as with them (tests/test_sim.py).
+        inner = n - 1 if self.skip_inner_sensors else 0
+        flags = opt.disableflags
+        if inner > 0:
+            opt.disableflags = flags | _SENSOR_BIT
+        try:
+            if n >= 1 and self.reuse_forward and self._state_at_forward is not None:
+                if qpos.tobytes() + qvel.tobytes() == self._state_at_forward:
+                    # read() ran mj_forward at this very state, and the new controls only enter at
+                    # the actuation stage: mj_step2 finishes the first step from there (bitwise the
+                    # same as mj_step, without recomputing collisions and the velocity stage).
+                    mujoco.mj_step2(m, d)
+                    self.forward_reuses += 1
+                    n -= 1
+                    inner -= 1
+                self._state_at_forward = None
+            if inner > 0:
+                mujoco.mj_step(m, d, nstep=inner)
+                n -= inner
+        finally:
+            opt.disableflags = flags
         if n > 0:
-            mujoco.mj_step(self.model, d, nstep=n)
+            mujoco.mj_step(m, d, nstep=n)
         self._stale = True
         counts = self._warning_number.tolist()
         if any(counts[i] for i in _DIVERGENCE_INDEX):
             w = next(w for w in _DIVERGENCE_WARNINGS if counts[w] > 0)
             self.diverged_reason = f"MuJoCo {w.name} (first at index {d.warning[w].lastinfo})"
-        elif not math.isfinite(d.qpos @ d.qpos + d.qvel @ d.qvel):
+        elif not math.isfinite(qpos.dot(qpos) + qvel.dot(qvel)):
             # One product each: NaN and inf propagate. (A finite state whose squares overflow is far
             # past MuJoCo's own 1e10 divergence bound.)
             self.diverged_reason = "non-finite qpos or qvel"
@@ -247,20 +287,29 @@ class Simulation:
         state one physics step earlier; one ``mj_forward`` brings them up to date (once per
         read, about 5 % of a 10-substep control period).
         """
-        d = self.data
-        if self._stale:
-            mujoco.mj_forward(self.model, d)
-            self._stale = False
-            self._state_at_forward = d.qpos.tobytes() + d.qvel.tobytes()
-        v = d.sensordata.take(self._packed_adr)
+        v = np.empty(PACKED_SIZE)
+        self.read_raw(v)
         quat = v[3:7]
-        quat /= math.sqrt(quat @ quat)
+        w, x, y, z = quat.tolist()
+        quat /= math.sqrt(w * w + x * x + y * y + z * z)  # as finish_packed, one row
         touch = v[61:65]
         np.greater(touch, CONTACT_FORCE_THRESHOLD, out=touch, casting="unsafe")
         return SensorReading(
             self.time, v[0:3], quat, v[7:10], v[10:13], v[13:25], v[25:37],
             v[37:49].reshape(4, 3), v[49:61].reshape(4, 3), touch, v,
         )  # fmt: skip
+
+    def read_raw(self, out: np.ndarray) -> None:
+        """The sensors of :meth:`read` into ``out`` (65,) as MuJoCo measured them: the trunk
+        quaternion not yet normalised and the touch sensors' normal forces [N], which
+        :func:`finish_packed` turns into :attr:`SensorReading.packed`'s values. For many
+        simulations read in threads, it leaves that arithmetic to one vectorised pass."""
+        d = self.data
+        if self._stale:
+            mujoco.mj_forward(self.model, d)
+            self._stale = False
+            self._state_at_forward = self._qpos.tobytes() + self._qvel.tobytes()
+        self._sensordata.take(self._packed_adr, out=out)
 
     @property
     def trunk_id(self) -> int:

@@ -12,7 +12,7 @@ from quadctl.envs import AdaptiveGaitEnv
 from quadctl.errors import SimulationDivergedError
 from quadctl.evaluation import run_trial, zero_policy
 from quadctl.gait import GaitParams
-from quadctl.sim import Simulation, quat_to_rpy
+from quadctl.sim import PACKED_SIZE, Simulation, finish_packed, quat_to_rpy
 from quadctl.terrain import HARDEST_LEVEL
 from quadctl.worlds import build_world, load_world
 
@@ -133,6 +133,57 @@ def test_reusing_the_read_forward_pass_is_bitwise_mj_step(robot):
     # A state written after the read is noticed: the step then recomputes everything.
     for a, b in zip(_walk(robot, world, True, nudge_at=40), _walk(robot, world, False, nudge_at=40), strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+def _walk_states(robot, world, skip_inner_sensors):
+    """qpos, qvel and sensordata after every step of a noisy trot on rough ground (substep counts
+    10, 1 and 2 in turn), and every reading."""
+    sim, c, q0 = _standing_sim(robot, world)
+    sim.skip_inner_sensors = skip_inner_sensors
+    sim.reset(q0)
+    c.reset(q0)
+    rng = np.random.default_rng(5)
+    states, readings = [], []
+    for i in range(120):
+        r = sim.read()
+        readings.append(r.packed.copy())
+        sim.set_joint_targets(c.step(sim.dt_control, quat_to_rpy(r.body_quat)).q_target + rng.normal(0, 0.05, 12))
+        sim.step((None, 1, 2)[i % 3])
+        states.append(np.concatenate([sim.data.qpos, sim.data.qvel, sim.data.sensordata]))
+    return np.array(states), np.array(readings)
+
+
+def test_skipping_the_inner_steps_sensors_changes_no_bit(robot):
+    world = load_world(paths.WORLD_TRAIN_PATH)
+    fast, fast_readings = _walk_states(robot, world, True)
+    plain, plain_readings = _walk_states(robot, world, False)
+    # The state after every step, and what the sensors hold right after it (the last substep's
+    # values, which feet_xy and the ROS 2 bridge read without a forward pass), and every reading.
+    np.testing.assert_array_equal(fast, plain)
+    np.testing.assert_array_equal(fast_readings, plain_readings)
+    assert np.ptp(plain_readings[:, 61:65], axis=0).max() == 1.0  # the feet touched down and lifted
+    assert world.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_SENSOR == 0  # restored
+
+
+def test_finished_raw_rows_are_the_readings(robot):
+    """read_raw + finish_packed (the batched environment's way) gives read()'s values to the bit."""
+    world = load_world(paths.WORLD_TRAIN_PATH)
+    sim, c, q0 = _standing_sim(robot, world)
+    sim.reset(q0)
+    c.reset(q0)
+    raw, packed = [], []
+    for _ in range(60):
+        row = np.empty(PACKED_SIZE)
+        sim.read_raw(row)
+        raw.append(row)
+        r = sim.read()
+        packed.append(r.packed)
+        sim.set_joint_targets(c.step(sim.dt_control, quat_to_rpy(r.body_quat)).q_target)
+        sim.step()
+    raw = np.array(raw)
+    assert not np.array_equal(raw, packed)  # raw forces and an unnormalised quaternion
+    finish_packed(raw)
+    np.testing.assert_array_equal(raw, np.array(packed))
 
 
 @pytest.mark.parametrize("name", ["go1", "solo12"])

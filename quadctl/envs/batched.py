@@ -55,7 +55,7 @@ from quadctl.errors import ActionError, ConfigError, SimulationDivergedError
 from quadctl.footholds import FootholdPlanner
 from quadctl.gait import PARAM_NAMES
 from quadctl.robot import Robot
-from quadctl.sim import SensorReading, Simulation, rpy_from_quat
+from quadctl.sim import Simulation, finish_packed, rpy_from_quat
 from quadctl.terrain.stack import HeightfieldStack
 from quadctl.validation import require_int
 
@@ -139,7 +139,9 @@ class BatchedWalkVecEnv(VecEnv):
         self.n_threads = threads
         self._pool = ThreadPoolExecutor(threads - 1) if threads > 1 else None
         self._rngs: list[np.random.Generator | None] = [None] * n
-        self._readings: list[SensorReading | None] = [None] * n
+        # Each member's sensors as its physics thread read them (Simulation.read_raw), finished
+        # (finish_packed) in one pass on the calling thread.
+        self._raw = np.zeros((n, 65))
         self._obs = np.zeros((n, config.observation_dim))
         self._packed = np.zeros((n, 65))  # SensorReading.packed of each environment's last reading
         self._qpos_quats = [sim.qpos_quat for sim in self.sims]
@@ -242,14 +244,18 @@ class BatchedWalkVecEnv(VecEnv):
         self._ik_failures[ids] = 0
         settle = self.config.settle_steps
 
+        raw = self._raw
+
         def settle_and_read(i: int) -> None:
             if settle:
                 self.sims[i].step(settle)
-            self._readings[i] = self.sims[i].read()
+            self.sims[i].read_raw(raw[i])
 
         self._run_each(settle_and_read, ids)
+        rows = raw[ids]
+        finish_packed(rows)
+        self._packed[ids] = rows
         for i in ids:
-            self._packed[i] = self._readings[i].packed
             self._x_start[i] = self._packed[i, 0]
             self._started[i] = True
             if self.perturbed is not None:
@@ -342,7 +348,7 @@ class BatchedWalkVecEnv(VecEnv):
         """One controller tick of every environment (the batched controller, then the physics on
         the pool); with ``read``, each environment's sensors are read after its physics. Returns
         the (N, 4) swing flags of the tick."""
-        sims, readings = self.sims, self._readings
+        sims, raw = self.sims, self._raw
         # As Simulation.body_rpy, per environment with math (a diverged one's is not used).
         quats = self._qpos_quats
         rpy = np.array([(0.0, 0.0, 0.0) if d else rpy_from_quat(*quats[i].tolist()) for i, d in enumerate(diverged)])
@@ -366,7 +372,7 @@ class BatchedWalkVecEnv(VecEnv):
                 reasons[i] = exc.reason
                 return
             if read:
-                readings[i] = sim.read()
+                sim.read_raw(raw[i])
 
         self._run_each(physics)
         return out.swing
@@ -406,11 +412,14 @@ class BatchedWalkVecEnv(VecEnv):
         reasons: list[str | None] = [None] * n
         for tick in range(self.control_ticks):
             swing = self._tick(diverged, reasons, read=tick == self.control_ticks - 1)
-        readings = self._readings
         ok = ~diverged
         self._steps[ok] += 1
         self._divergences[diverged] += 1
-        packed = np.array([r.packed for r in readings])
+        # A member that diverged was not read: its row stays its last reading, as before the step.
+        packed = self._packed.copy()
+        rows = self._raw[ok]
+        finish_packed(rows)
+        packed[ok] = rows
         fresh, core = self._observe(list(range(n)), packed)
         # Non-finite, or so large that its square overflows: diverged either way (as the single env).
         newly = ok & ~np.isfinite(np.einsum("ij,ij->i", fresh, fresh))
@@ -420,7 +429,7 @@ class BatchedWalkVecEnv(VecEnv):
         obs = self._obs
         obs[ok] = fresh[ok]
         self._packed[ok] = packed[ok]
-        rpy_end = np.array([rpy_from_quat(*r.body_quat.tolist()) for r in readings])
+        rpy_end = np.array([rpy_from_quat(*q) for q in packed[:, 3:7].tolist()])
         fell = ok & ((np.abs(rpy_end[:, 0]) > TILT_LIMIT) | (np.abs(rpy_end[:, 1]) > TILT_LIMIT))
         rewards = np.where(ok, self._rewards(packed, rpy_end, x_before, swing, fell, core)[0], 0.0)
         terminated = diverged | fell
