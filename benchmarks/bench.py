@@ -246,7 +246,7 @@ def env_speed(steps: int, seed: int) -> tuple[float, float, float, float, float]
 
 
 def batched_vs_raw(
-    n_envs: int, actions: str, steps: int = 100, seed: int = 0, config: EnvConfig | None = None
+    n_envs: int, actions: str, steps: int = 100, seed: int = 0, config: EnvConfig | None = None, chunk: int = 10
 ) -> tuple[float, float, float]:
     """(batched env, raw mj_step replay on one core) in simulated seconds per wall second, and the
     share of the batched env's wall time spent in its controller (the gaits and the IK, in the
@@ -255,10 +255,13 @@ def batched_vs_raw(
     ``n_envs`` environments of ``config`` (default: the rough training world, 60 s episodes) step
     ``steps`` policy steps (after 20 not timed) under ``actions``: ``"ppo"`` (N(0, 0.61) clipped:
     PPO's initial policy), ``"uniform"`` (U(-1, 1)) or ``"zero"``. The controls they applied are
-    then replayed with plain ``mj_step`` in one thread, from the same states on the same models:
-    the same physics, no controller, no sensors. (An environment that falls in the window resets,
-    and its settling steps count against the batched figure only; its replay goes on stepping the
-    controls from the fallen state.)
+    replayed with plain ``mj_step`` in one thread, from the same states on the same models: the
+    same physics, no controller, no sensors. The two take turns, ``chunk`` policy steps each (the
+    batched env's chunk, then the replay of its controls), so that a change in this shared
+    machine's load falls on both alike. (An environment that falls in the window resets, and its
+    settling steps count against the batched figure only; its replay goes on stepping the controls
+    from the fallen state.) Every environment that did not reset ends the window in its replay's
+    state, bit for bit (checked; a ``RuntimeError`` otherwise).
     """
     from quadctl.envs.batched import BatchedWalkVecEnv
 
@@ -278,37 +281,45 @@ def batched_vs_raw(
     acts = acts.astype(np.float32)
     for a in acts[:20]:
         venv.step(a)
-    start = []
+    replay = []
     for sim in venv.sims:
         d = mujoco.MjData(sim.model)
-        d.qpos[:], d.qvel[:], d.act[:], d.time = sim.data.qpos, sim.data.qvel, sim.data.act, sim.data.time
-        start.append(d)
-    ctrls = np.empty((steps, n_envs, venv.sims[0].data.ctrl.size))
+        mujoco.mj_copyData(d, sim.model, sim.data)  # the solver's warm start too: the same bits
+        replay.append((sim.model, d))
+    ctrls = np.empty((chunk, n_envs, venv.sims[0].data.ctrl.size))
+    substeps = venv.sims[0].substeps
     in_controller = [0.0]
     controller_step = venv.controller.step
 
     def timed_step(*args, **kwargs):
-        t0 = time.perf_counter()
+        t = time.perf_counter()
         out = controller_step(*args, **kwargs)
-        in_controller[0] += time.perf_counter() - t0
+        in_controller[0] += time.perf_counter() - t
         return out
 
     venv.controller.step = timed_step
-    t = time.perf_counter()
-    for k, a in enumerate(acts[20:]):
-        venv.step(a)
-        ctrls[k] = [sim.data.ctrl for sim in venv.sims]
-    wall = time.perf_counter() - t
-    batched = steps * n_envs * venv.dt_policy / wall
-    substeps = venv.sims[0].substeps
-    models = [sim.model for sim in venv.sims]
+    wall = wall_raw = 0.0
+    reset = np.zeros(n_envs, dtype=bool)
+    for start in range(20, steps + 20, chunk):
+        block = acts[start : min(start + chunk, steps + 20)]
+        t = time.perf_counter()
+        for k, a in enumerate(block):
+            reset |= venv.step(a)[2]
+            ctrls[k] = [sim.data.ctrl for sim in venv.sims]
+        wall += time.perf_counter() - t
+        t = time.perf_counter()
+        for k in range(len(block)):
+            for i, (m, d) in enumerate(replay):
+                d.ctrl[:] = ctrls[k, i]
+                mujoco.mj_step(m, d, nstep=substeps)
+        wall_raw += time.perf_counter() - t
     venv.close()
-    t = time.perf_counter()
-    for k in range(steps):
-        for i, (m, d) in enumerate(zip(models, start, strict=True)):
-            d.ctrl[:] = ctrls[k, i]
-            mujoco.mj_step(m, d, nstep=substeps)
-    raw = steps * n_envs * substeps * float(models[0].opt.timestep) / (time.perf_counter() - t)
+    for i in np.flatnonzero(~reset).tolist():
+        live, (_, d) = venv.sims[i].data, replay[i]
+        if not (np.array_equal(live.qpos, d.qpos) and np.array_equal(live.qvel, d.qvel)):
+            raise RuntimeError(f"environment {i}'s replay left its trajectory: the figures compare other physics")
+    batched = steps * n_envs * venv.dt_policy / wall
+    raw = steps * n_envs * substeps * float(replay[0][0].opt.timestep) / wall_raw
     return batched, raw, in_controller[0] / wall
 
 
