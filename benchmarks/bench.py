@@ -94,6 +94,7 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from typing import Any, NamedTuple
 
 import mujoco
 import numpy as np
@@ -393,11 +394,25 @@ def terrain_speed(repeat: int, fields: int = 5) -> dict[str, float]:
     return out
 
 
-def ppo_speed(preset: str, steps: int, fixed_threads: bool = False, **overrides) -> float:
-    """PPO environment steps per second of a training preset (updates included), after one
-    rollout and update that are not timed; torch's threads per phase as a training run sets them
+class PPORun(NamedTuple):
+    """One PPO run of :func:`ppo_speeds`: a training preset with overrides, its timed steps, and
+    whether torch keeps the update's threads while collecting too."""
+
+    preset: str
+    steps: int
+    fixed_threads: bool = False
+    overrides: tuple[tuple[str, Any], ...] = ()
+
+
+def ppo_speeds(runs: list[PPORun], rounds: int) -> list[float]:
+    """PPO environment steps per second of each run (updates included), after one rollout and
+    update each that are not timed; torch's threads per phase as a training run sets them
     (``quadctl.training.loop.torch_threads``), or with ``fixed_threads`` the update's threads
-    throughout (the reference of ``ppo_steps_per_s_batched_fixed_threads``)."""
+    throughout (the reference of ``ppo_steps_per_s_batched_fixed_threads``).
+
+    The runs take turns: ``rounds`` rounds, each run training ``steps / rounds`` steps per round
+    (rounded down to whole rollouts, at least one), the order rotating from round to round, so
+    that a change in this shared machine's load falls on every run alike."""
     import tempfile
 
     import torch
@@ -406,20 +421,43 @@ def ppo_speed(preset: str, steps: int, fixed_threads: bool = False, **overrides)
     from quadctl.training import load_config
     from quadctl.training.loop import build_vec_env, new_model, ppo_callbacks, torch_threads
 
-    config = load_config(preset).with_overrides(**overrides)
-    torch.set_num_threads(torch_threads(config)[1])  # as train(): the model is built on the update's threads
-    venv = VecNormalize(build_vec_env(config), gamma=config.gamma, clip_obs=10.0)
+    trainers = []
     with tempfile.TemporaryDirectory() as tmp:
-        model = new_model(config, venv, Path(tmp))
-        model.tensorboard_log = None
-        per_rollout = config.n_envs * config.n_steps
-        callback = None if fixed_threads else ppo_callbacks(config)
-        model.learn(per_rollout, callback=callback)
-        t = time.perf_counter()
-        model.learn(steps, reset_num_timesteps=False, callback=callback)
-        wall = time.perf_counter() - t
-    venv.close()
-    return (model.num_timesteps - per_rollout) / wall
+        for run in runs:
+            config = load_config(run.preset).with_overrides(**dict(run.overrides))
+            threads = torch_threads(config)[1]  # as train(): the model is built on the update's threads
+            torch.set_num_threads(threads)
+            venv = VecNormalize(build_vec_env(config), gamma=config.gamma, clip_obs=10.0)
+            model = new_model(config, venv, Path(tmp))
+            model.tensorboard_log = None
+            per_rollout = config.n_envs * config.n_steps
+            callback = None if run.fixed_threads else ppo_callbacks(config)
+            model.learn(per_rollout, callback=callback)
+            chunk = max(1, run.steps // rounds // per_rollout) * per_rollout
+            trainers.append(_Trainer(model, venv, callback, threads, chunk, model.num_timesteps))
+        walls = [0.0] * len(trainers)
+        for r in range(rounds):
+            for k in range(len(trainers)):
+                j = (k + r) % len(trainers)
+                trainer = trainers[j]
+                torch.set_num_threads(trainer.threads)
+                t = time.perf_counter()
+                trainer.model.learn(trainer.chunk, reset_num_timesteps=False, callback=trainer.callback)
+                walls[j] += time.perf_counter() - t
+        for trainer in trainers:
+            trainer.venv.close()
+    return [(t.model.num_timesteps - t.start) / wall for t, wall in zip(trainers, walls, strict=True)]
+
+
+class _Trainer(NamedTuple):
+    """A PPO model of :func:`ppo_speeds` between its turns."""
+
+    model: Any
+    venv: Any
+    callback: Any
+    threads: int
+    chunk: int
+    start: int
 
 
 SECTIONS = ("ik", "env", "training", "suite", "terrain", "deploy")
@@ -507,10 +545,15 @@ def main(argv: list[str] | None = None) -> int:
                 raw_us_per_policy_step=CONTROL_DT / raw * 1e6,
             )
         if "training" in sections:
-            dummy = ppo_speed("adaptive", args.ppo_steps, vec_env="dummy")
-            subproc = ppo_speed("adaptive", args.ppo_steps, vec_env="subproc")
-            batched = ppo_speed("adaptive_batched", args.ppo_steps * 2)
-            batched_fixed = ppo_speed("adaptive_batched", args.ppo_steps * 2, fixed_threads=True)
+            dummy, subproc, batched, batched_fixed = ppo_speeds(
+                [
+                    PPORun("adaptive", args.ppo_steps, overrides=(("vec_env", "dummy"),)),
+                    PPORun("adaptive", args.ppo_steps, overrides=(("vec_env", "subproc"),)),
+                    PPORun("adaptive_batched", args.ppo_steps * 2),
+                    PPORun("adaptive_batched", args.ppo_steps * 2, fixed_threads=True),
+                ],
+                rounds=max(1, args.ppo_steps // 2048),
+            )
             ratios = {}
             for actions in ("ppo", "uniform", "zero"):
                 ratios[actions] = batched_vs_raw(128, actions, seed=r)

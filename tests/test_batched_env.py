@@ -272,3 +272,28 @@ def test_the_benchmarks_raw_replay_follows_the_batched_trajectories(monkeypatch)
     monkeypatch.setattr(Simulation, "step", nudged)
     with pytest.raises(RuntimeError, match="replay left its trajectory"):
         bench.batched_vs_raw(4, "ppo", steps=7, chunk=3)
+
+
+def test_the_benchmarks_ppo_runs_take_turns_and_count_their_own_steps():
+    """``bench.py``'s PPO speeds: each run trains its own steps (whole rollouts per round, after
+    one rollout not timed), in turns, and reports steps per second of its own wall time."""
+    bench = load_script("benchmarks/bench.py")
+    calls = []
+    # The quick preset (4 environments x 256 steps per rollout), and the same with 128 steps.
+    runs = [bench.PPORun("quick", 2048), bench.PPORun("quick", 1024, fixed_threads=True, overrides=(("n_steps", 128),))]
+    from stable_baselines3 import PPO
+
+    original = PPO.learn
+
+    def counted(self, total_timesteps, *args, **kwargs):
+        calls.append((self.n_steps, total_timesteps))
+        return original(self, total_timesteps, *args, **kwargs)
+
+    PPO.learn = counted
+    try:
+        speeds = bench.ppo_speeds(runs, rounds=2)
+    finally:
+        PPO.learn = original
+    assert len(speeds) == 2 and all(v > 0 for v in speeds)
+    # The untimed rollouts first, then the turns: round 0 in the given order, round 1 rotated.
+    assert calls == [(256, 1024), (128, 512), (256, 1024), (128, 512), (128, 512), (256, 1024)]
