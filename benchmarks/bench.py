@@ -34,7 +34,8 @@ Figures:
     env_ik_backend_share      share of those QPs that went to OSQP
     raw_us_per_policy_step    raw mj_step for the same 20 ms of simulated time
 
-Training throughput (section ``training``), side by side in one run:
+Training throughput (section ``training``), side by side in one run (the four PPO runs take turns,
+whole rollouts at a time, and the batched environment takes turns with its raw replay):
     ppo_steps_per_s_dummy     PPO (the adaptive preset: 8 environments, DummyVecEnv) env steps/s,
                               updates included
     ppo_steps_per_s_subproc   the same with SubprocVecEnv (8 processes)

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any
 
 from quadctl.registration import register_envs
 
-__version__ = "0.19.0"
+__version__ = "0.20.0"
 
 #: Public name -> the module that defines it.
 _EXPORTS: dict[str, str] = {
