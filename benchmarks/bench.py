@@ -262,8 +262,9 @@ def batched_vs_raw(
     batched env's chunk, then the replay of its controls), so that a change in this shared
     machine's load falls on both alike. (An environment that falls in the window resets, and its
     settling steps count against the batched figure only; its replay goes on stepping the controls
-    from the fallen state.) Every environment that did not reset ends the window in its replay's
-    state, bit for bit (checked; a ``RuntimeError`` otherwise).
+    from the fallen state.) Where the replay is exact (one controller tick per policy step, no
+    randomisation's pushes), every environment that did not reset ends the window in its replay's
+    state, bit for bit (checked; a ``RuntimeError`` otherwise); elsewhere the replay approximates.
     """
     from quadctl.envs.batched import BatchedWalkVecEnv
 
@@ -316,7 +317,8 @@ def batched_vs_raw(
                 mujoco.mj_step(m, d, nstep=substeps)
         wall_raw += time.perf_counter() - t
     venv.close()
-    for i in np.flatnonzero(~reset).tolist():
+    exact = venv.control_ticks == 1 and venv.config.randomization is None
+    for i in np.flatnonzero(~reset).tolist() if exact else []:
         live, (_, d) = venv.sims[i].data, replay[i]
         if not (np.array_equal(live.qpos, d.qpos) and np.array_equal(live.qvel, d.qvel)):
             raise RuntimeError(f"environment {i}'s replay left its trajectory: the figures compare other physics")
@@ -405,15 +407,17 @@ class PPORun(NamedTuple):
     overrides: tuple[tuple[str, Any], ...] = ()
 
 
-def ppo_speeds(runs: list[PPORun], rounds: int) -> list[float]:
+def ppo_speeds(runs: list[PPORun], rounds: int | None = None) -> list[float]:
     """PPO environment steps per second of each run (updates included), after one rollout and
     update each that are not timed; torch's threads per phase as a training run sets them
     (``quadctl.training.loop.torch_threads``), or with ``fixed_threads`` the update's threads
     throughout (the reference of ``ppo_steps_per_s_batched_fixed_threads``).
 
-    The runs take turns: ``rounds`` rounds, each run training ``steps / rounds`` steps per round
-    (rounded down to whole rollouts, at least one), the order rotating from round to round, so
-    that a change in this shared machine's load falls on every run alike."""
+    The runs take turns: ``rounds`` rounds (default: as many as the run with the fewest rollouts
+    has rollouts), each run training ``steps / rounds`` steps per round (rounded down to whole
+    rollouts, at least one), the order rotating from round to round (each run in each place
+    equally often when ``rounds`` is a multiple of the number of runs), so that a change in this
+    shared machine's load falls on every run alike."""
     import tempfile
 
     import torch
@@ -422,19 +426,21 @@ def ppo_speeds(runs: list[PPORun], rounds: int) -> list[float]:
     from quadctl.training import load_config
     from quadctl.training.loop import build_vec_env, new_model, ppo_callbacks, torch_threads
 
+    configs = [load_config(run.preset).with_overrides(**dict(run.overrides)) for run in runs]
+    per_rollout = [config.n_envs * config.n_steps for config in configs]
+    if rounds is None:
+        rounds = max(1, min(run.steps // n for run, n in zip(runs, per_rollout, strict=True)))
     trainers = []
     with tempfile.TemporaryDirectory() as tmp:
-        for run in runs:
-            config = load_config(run.preset).with_overrides(**dict(run.overrides))
+        for run, config, n in zip(runs, configs, per_rollout, strict=True):
             threads = torch_threads(config)[1]  # as train(): the model is built on the update's threads
             torch.set_num_threads(threads)
             venv = VecNormalize(build_vec_env(config), gamma=config.gamma, clip_obs=10.0)
             model = new_model(config, venv, Path(tmp))
             model.tensorboard_log = None
-            per_rollout = config.n_envs * config.n_steps
             callback = None if run.fixed_threads else ppo_callbacks(config)
-            model.learn(per_rollout, callback=callback)
-            chunk = max(1, run.steps // rounds // per_rollout) * per_rollout
+            model.learn(n, callback=callback)
+            chunk = max(1, run.steps // rounds // n) * n
             trainers.append(_Trainer(model, venv, callback, threads, chunk, model.num_timesteps))
         walls = [0.0] * len(trainers)
         for r in range(rounds):
@@ -552,8 +558,7 @@ def main(argv: list[str] | None = None) -> int:
                     PPORun("adaptive", args.ppo_steps, overrides=(("vec_env", "subproc"),)),
                     PPORun("adaptive_batched", args.ppo_steps * 2),
                     PPORun("adaptive_batched", args.ppo_steps * 2, fixed_threads=True),
-                ],
-                rounds=max(1, args.ppo_steps // 2048),
+                ]
             )
             ratios = {}
             for actions in ("ppo", "uniform", "zero"):

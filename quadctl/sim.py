@@ -61,6 +61,19 @@ class SensorReading(NamedTuple):
 PACKED_SIZE = 65
 
 
+def sensors_are_stateless(model: mujoco.MjModel) -> bool:
+    """True when every sensor of ``model`` is a function of the current state alone: no delay,
+    interval or history, no plugin or user sensor (whose callback may keep its own)."""
+    user = (int(mujoco.mjtSensor.mjSENS_USER), int(mujoco.mjtSensor.mjSENS_PLUGIN))
+    return not (
+        model.sensor_delay.any()
+        or model.sensor_interval.any()
+        or (model.sensor_historyadr >= 0).any()
+        or (model.sensor_plugin >= 0).any()
+        or np.isin(model.sensor_type, user).any()
+    )
+
+
 def finish_packed(rows: np.ndarray) -> None:
     """Turn (n, 65) rows of :meth:`Simulation.read_raw` into :attr:`SensorReading.packed`'s values,
     in place: each trunk quaternion divided by its norm and each touch force compared with
@@ -102,11 +115,14 @@ class Simulation:
             pass (``mj_step2`` instead of ``mj_step``, bitwise the same result, see :meth:`step`);
             False always runs plain ``mj_step``. A public attribute, so it can be switched later.
         skip_inner_sensors: run every physics step of a :meth:`step` call but its last with
-            MuJoCo's sensors disabled (``mjDSBL_SENSOR``; about 4 % of a step on the rough world):
+            MuJoCo's sensors disabled (``mjDSBL_SENSOR``; 1-3 % of a step on the rough world):
             the state and, after the call, ``data.sensordata`` are bit for bit those of plain
             stepping; only the sensor values of the inner steps, which nothing reads, are not
-            computed. The model's flag is set and restored within the call, so one model must
-            not be stepped by two threads at once (no quadctl code does). A public attribute.
+            computed. Off whatever is asked where a sensor keeps state between steps (a delay,
+            an interval, a history, a plugin or a user sensor), whose values skipping would
+            change. The model's flag is set and restored within the call, so a model shared by
+            simulations stepped in several threads at once needs False (quadctl builds one
+            model per simulation). A public attribute.
     """
 
     def __init__(
@@ -126,7 +142,7 @@ class Simulation:
         self.heightfield = heightfield
         self.substeps = substeps_per_control
         self.reuse_forward = bool(reuse_forward)
-        self.skip_inner_sensors = bool(skip_inner_sensors)
+        self.skip_inner_sensors = bool(skip_inner_sensors) and sensors_are_stateless(model)
         #: Physics steps that reused a read's forward pass (since construction).
         self.forward_reuses = 0
         names = robot.mj
@@ -244,8 +260,8 @@ class Simulation:
         n = self.substeps if nstep is None else nstep
         m, d, opt, qpos, qvel = self.model, self.data, self._opt, self._qpos, self._qvel
         # Every substep but the last runs with MuJoCo's sensors disabled: no step reads what they
-        # would write (the last one overwrites all of sensordata), and sensors
-        # are outputs only, so the state evolves bit for bit as with them (tests/test_sim.py).
+        # would write (the last one overwrites all of sensordata), and sensors are outputs only,
+        # so the state evolves bit for bit as with them (tests/test_sim.py).
         inner = n - 1 if self.skip_inner_sensors else 0
         flags = opt.disableflags
         if inner > 0:

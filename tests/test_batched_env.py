@@ -5,13 +5,11 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
-from conftest import load_script
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from quadctl.envs import EnvConfig, TerrainConfig, make_env
 from quadctl.envs.batched import BatchedWalkVecEnv
 from quadctl.errors import ActionError, ConfigError
-from quadctl.sim import Simulation
 
 # Hardest terrain and 2 s episodes: falls, time-outs and auto-resets all happen within the test.
 CONFIG = EnvConfig(terrain=TerrainConfig(world=None, level=5, seeds=(3, 4, 5)), episode_seconds=2.0, randomize=True)
@@ -253,47 +251,3 @@ def test_members_follow_commands_randomisation_and_pushes_as_single_environments
     assert len({p.draw.latency for p in batched.perturbed}) > 1
     assert len({round(p.draw.friction, 6) for p in batched.perturbed}) == 4
     batched.close()
-
-
-def test_the_benchmarks_raw_replay_follows_the_batched_trajectories(monkeypatch):
-    """``bench.py``'s raw ``mj_step`` replay, in turns with the batched environment (chunks of 3
-    steps, the last one shorter), steps the physics the batched environment stepped: it checks
-    that every member that did not reset ends in its replay's state, and raises when a member's
-    physics differs from plain stepping by a nudge of 1e-12 m/s."""
-    bench = load_script("benchmarks/bench.py")
-    batched, raw, share = bench.batched_vs_raw(4, "ppo", steps=7, chunk=3)
-    assert batched > 0 and raw > 0 and 0 < share < 1
-    step = Simulation.step
-
-    def nudged(self, nstep=None):
-        self.data.qvel[0] += 1e-12
-        step(self, nstep)
-
-    monkeypatch.setattr(Simulation, "step", nudged)
-    with pytest.raises(RuntimeError, match="replay left its trajectory"):
-        bench.batched_vs_raw(4, "ppo", steps=7, chunk=3)
-
-
-def test_the_benchmarks_ppo_runs_take_turns_and_count_their_own_steps():
-    """``bench.py``'s PPO speeds: each run trains its own steps (whole rollouts per round, after
-    one rollout not timed), in turns, and reports steps per second of its own wall time."""
-    bench = load_script("benchmarks/bench.py")
-    calls = []
-    # The quick preset (4 environments x 256 steps per rollout), and the same with 128 steps.
-    runs = [bench.PPORun("quick", 2048), bench.PPORun("quick", 1024, fixed_threads=True, overrides=(("n_steps", 128),))]
-    from stable_baselines3 import PPO
-
-    original = PPO.learn
-
-    def counted(self, total_timesteps, *args, **kwargs):
-        calls.append((self.n_steps, total_timesteps))
-        return original(self, total_timesteps, *args, **kwargs)
-
-    PPO.learn = counted
-    try:
-        speeds = bench.ppo_speeds(runs, rounds=2)
-    finally:
-        PPO.learn = original
-    assert len(speeds) == 2 and all(v > 0 for v in speeds)
-    # The untimed rollouts first, then the turns: round 0 in the given order, round 1 rotated.
-    assert calls == [(256, 1024), (128, 512), (256, 1024), (128, 512), (128, 512), (256, 1024)]

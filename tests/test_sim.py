@@ -6,13 +6,14 @@ import mujoco
 import numpy as np
 import pytest
 
+import quadctl.sim as sim_module
 from quadctl import paths
 from quadctl.controller import BaselineController
 from quadctl.envs import AdaptiveGaitEnv
 from quadctl.errors import SimulationDivergedError
 from quadctl.evaluation import run_trial, zero_policy
 from quadctl.gait import GaitParams
-from quadctl.sim import PACKED_SIZE, Simulation, finish_packed, quat_to_rpy
+from quadctl.sim import PACKED_SIZE, Simulation, finish_packed, quat_to_rpy, sensors_are_stateless
 from quadctl.terrain import HARDEST_LEVEL
 from quadctl.worlds import build_world, load_world
 
@@ -135,11 +136,12 @@ def test_reusing_the_read_forward_pass_is_bitwise_mj_step(robot):
         np.testing.assert_array_equal(a, b)
 
 
-def _walk_states(robot, world, skip_inner_sensors):
+def _walk_states(robot, world, skip_inner_sensors, reuse_forward):
     """qpos, qvel and sensordata after every step of a noisy trot on rough ground (substep counts
     10, 1 and 2 in turn), and every reading."""
     sim, c, q0 = _standing_sim(robot, world)
     sim.skip_inner_sensors = skip_inner_sensors
+    sim.reuse_forward = reuse_forward
     sim.reset(q0)
     c.reset(q0)
     rng = np.random.default_rng(5)
@@ -153,10 +155,12 @@ def _walk_states(robot, world, skip_inner_sensors):
     return np.array(states), np.array(readings)
 
 
-def test_skipping_the_inner_steps_sensors_changes_no_bit(robot):
+@pytest.mark.parametrize("reuse_forward", [True, False])
+def test_skipping_the_inner_steps_sensors_changes_no_bit(robot, reuse_forward):
     world = load_world(paths.WORLD_TRAIN_PATH)
-    fast, fast_readings = _walk_states(robot, world, True)
-    plain, plain_readings = _walk_states(robot, world, False)
+    assert Simulation(world.model, robot).skip_inner_sensors  # the default, on this world
+    fast, fast_readings = _walk_states(robot, world, True, reuse_forward)
+    plain, plain_readings = _walk_states(robot, world, False, reuse_forward)
     # The state after every step, and what the sensors hold right after it (the last substep's
     # values, which feet_xy and the ROS 2 bridge read without a forward pass), and every reading.
     np.testing.assert_array_equal(fast, plain)
@@ -180,10 +184,26 @@ def test_finished_raw_rows_are_the_readings(robot):
         packed.append(r.packed)
         sim.set_joint_targets(c.step(sim.dt_control, quat_to_rpy(r.body_quat)).q_target)
         sim.step()
-    raw = np.array(raw)
+    raw, packed = np.array(raw), np.array(packed)
     assert not np.array_equal(raw, packed)  # raw forces and an unnormalised quaternion
+    assert set(np.unique(packed[:, 61:65])) == {0.0, 1.0}  # feet in contact and in the air
     finish_packed(raw)
-    np.testing.assert_array_equal(raw, np.array(packed))
+    np.testing.assert_array_equal(raw, packed)
+
+
+@pytest.mark.parametrize(
+    "sensor",
+    ['<jointpos joint="j" delay="0.01" nsample="5"/>', '<jointpos joint="j" interval="0.01"/>', '<user dim="1"/>'],
+)
+def test_sensors_that_keep_state_are_computed_at_every_step(robot, sensor, monkeypatch):
+    """A delayed, sampled or user sensor would change if inner steps skipped it: such a model is
+    not stateless, and a simulation of a world that is not steps every sensor, whatever is asked."""
+    xml = '<mujoco><worldbody><body><joint name="j"/><geom size="0.1"/></body></worldbody><sensor>{}</sensor></mujoco>'
+    assert sensors_are_stateless(mujoco.MjModel.from_xml_string(xml.format('<jointpos joint="j"/>')))
+    assert not sensors_are_stateless(mujoco.MjModel.from_xml_string(xml.format(sensor)))
+    world = load_world(paths.WORLD_TRAIN_PATH)
+    monkeypatch.setattr(sim_module, "sensors_are_stateless", lambda model: False)
+    assert not Simulation(world.model, robot, skip_inner_sensors=True).skip_inner_sensors
 
 
 @pytest.mark.parametrize("name", ["go1", "solo12"])

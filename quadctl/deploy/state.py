@@ -83,7 +83,8 @@ class StateEstimate:
         packed[13:25] = q
         packed[25:37] = dq
         packed[61:65] = _vector(m, "foot_contacts") > 0.5
-        norm2 = quat @ quat
+        w, x, y, z = quat.tolist()
+        norm2 = w * w + x * x + y * y + z * z  # as Simulation.read, to the bit
         # One product for the hot path; a non-finite (or absurdly large) value gets the named check.
         if not (math.isfinite(packed[:37] @ packed[:37] + norm2) and norm2 > 0.0):
             for name in (*_MEASURED, *self.required):
