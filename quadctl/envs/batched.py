@@ -242,9 +242,7 @@ class BatchedWalkVecEnv(VecEnv):
         c.reset(ids, stand)
         self._steps[ids] = 0
         self._ik_failures[ids] = 0
-        settle = self.config.settle_steps
-
-        raw = self._raw
+        settle, raw = self.config.settle_steps, self._raw
 
         def settle_and_read(i: int) -> None:
             if settle:
