@@ -251,3 +251,44 @@ def test_members_follow_commands_randomisation_and_pushes_as_single_environments
     assert len({p.draw.latency for p in batched.perturbed}) > 1
     assert len({round(p.draw.friction, 6) for p in batched.perturbed}) == 4
     batched.close()
+
+
+def test_members_run_several_controller_ticks_per_step_as_single_environments():
+    """policy_dt = 3 control_dt: each policy step runs three controller ticks (the feet placed from
+    the terrain map before each), only the last read; a member that diverges in its first tick
+    skips the other two, as the single environment's loop does."""
+    from dataclasses import replace
+
+    from quadctl.envs.curriculum import Curriculum
+    from quadctl.footholds import Footholds
+    from quadctl.suite import curriculum_terrain
+
+    cur = Curriculum(kinds=("stairs_up", "blocks"), start_level=3)
+    terrain = replace(curriculum_terrain(cur), pad=0.3)
+    config = EnvConfig(
+        terrain=terrain, episode_seconds=1.5, randomize=True, footholds=Footholds(), policy_dt=0.03, control_dt=0.01
+    )
+    batched, single = _pair(config, 3, 2)
+    assert batched.control_ticks == 3 and batched.max_episode_steps == 50
+    np.testing.assert_array_equal(batched.reset(), single.reset())
+    rng = np.random.default_rng(5)
+    dones = diverged = 0
+    for t in range(130):
+        if t == 70:  # member 0 diverges in its first tick of this step, in both
+            for sim in (batched.sims[0], single.envs[0].unwrapped.sim):
+                sim.data.qvel[:] = 1e12
+        actions = rng.uniform(-1, 1, size=(3, 16)).astype(np.float32)
+        ob, rb, db, ib = batched.step(actions)
+        os_, rs, ds, is_ = single.step(actions)
+        np.testing.assert_array_equal(ob, os_)
+        np.testing.assert_array_equal(rb, rs)
+        np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
+        np.testing.assert_array_equal(db, ds)
+        dones += int(ds.sum())
+        diverged += sum(bool(info.get("diverged")) for info in ib)
+        assert [bool(info.get("diverged")) for info in ib] == [bool(info.get("diverged")) for info in is_]
+    assert dones >= 6 and diverged == 1, (dones, diverged)  # time-outs and the divergence compared
+    for i, env in enumerate(single.envs):
+        np.testing.assert_array_equal(batched.footholds.stance[i], env.unwrapped.footholds.stance[0])
+        np.testing.assert_array_equal(batched.sims[i].data.qpos, env.unwrapped.sim.data.qpos)
+    batched.close()

@@ -308,6 +308,27 @@ def test_the_state_estimate_skips_the_foot_kinematics_only_where_no_observation_
     assert np.isfinite(reference.packed).all()
 
 
+def test_the_state_estimate_normalises_the_quaternion_as_the_simulator_does(robot):
+    """The deploy runner's quaternion is Simulation.read's to the bit (its squares summed left to
+    right, as finish_packed sums them), for quaternions of any norm the IMU may send."""
+    from quadctl.deploy.state import StateEstimate
+    from quadctl.sim import finish_packed
+
+    config = EnvConfig(terrain=TerrainConfig(world="flat"))
+    env = make_env(config.for_trials(1.0, seeds=(10_000,)), robot=robot)
+    env.reset(seed=0)
+    m = example.measure(env.sim, env.sim.read())
+    env.close()
+    rng = np.random.default_rng(3)
+    quats = rng.normal(size=(500, 4)) * rng.uniform(0.2, 5.0, size=(500, 1))
+    rows = np.zeros((len(quats), 65))
+    rows[:, 3:7] = quats
+    finish_packed(rows)
+    estimate = StateEstimate(robot, "reference")
+    got = np.array([estimate.reading(m._replace(imu_orientation=q))[0].body_quat for q in quats])
+    np.testing.assert_array_equal(got, rows[:, 3:7])
+
+
 @pytest.mark.skipif(
     not (REPO_ROOT / "policies" / "deployable" / POLICY_DIR / ONNX_FILE).is_file(),
     reason="no shipped deployable policy",
