@@ -43,6 +43,17 @@ def _step_alike(batched, single, actions: np.ndarray) -> tuple[np.ndarray, list[
     return ob, infos
 
 
+def _step_both(batched, single, actions: np.ndarray) -> tuple[np.ndarray, list[dict], list[dict]]:
+    """As :func:`_step_alike`, and the float32 rewards too. Returns the dones and both sides' infos."""
+    ob, rb, db, ib = batched.step(actions)
+    os_, rs, ds, is_ = single.step(actions)
+    np.testing.assert_array_equal(ob, os_)
+    np.testing.assert_array_equal(rb, rs)
+    np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
+    np.testing.assert_array_equal(db, ds)
+    return ds, ib, is_
+
+
 @pytest.mark.parametrize(
     ("action", "param_action", "n_threads", "scale_z"),
     [
@@ -67,12 +78,7 @@ def test_members_step_bitwise_as_single_environments(action, param_action, n_thr
             for sim in (batched.sims[2], single.envs[2].unwrapped.sim):
                 sim.data.qpos[3:7] = (np.cos(0.6), np.sin(0.6), 0.0, 0.0)  # 69 deg of roll
                 sim.data.qvel[:] = 0.0
-        ob, rb, db, ib = batched.step(actions)
-        os_, rs, ds, is_ = single.step(actions)
-        np.testing.assert_array_equal(ob, os_)
-        np.testing.assert_array_equal(rb, rs)
-        np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
-        np.testing.assert_array_equal(db, ds)
+        ds, ib, is_ = _step_both(batched, single, actions)
         for i in np.flatnonzero(ds):
             np.testing.assert_array_equal(ib[i]["terminal_observation"], is_[i]["terminal_observation"])
             assert ib[i]["TimeLimit.truncated"] == is_[i]["TimeLimit.truncated"]
@@ -278,12 +284,7 @@ def test_members_run_several_controller_ticks_per_step_as_single_environments():
             for sim in (batched.sims[0], single.envs[0].unwrapped.sim):
                 sim.data.qvel[:] = 1e12
         actions = rng.uniform(-1, 1, size=(3, 16)).astype(np.float32)
-        ob, rb, db, ib = batched.step(actions)
-        os_, rs, ds, is_ = single.step(actions)
-        np.testing.assert_array_equal(ob, os_)
-        np.testing.assert_array_equal(rb, rs)
-        np.testing.assert_array_equal(batched.last_rewards, [e.reward64 for e in single.envs])
-        np.testing.assert_array_equal(db, ds)
+        ds, ib, is_ = _step_both(batched, single, actions)
         dones += int(ds.sum())
         diverged += sum(bool(info.get("diverged")) for info in ib)
         assert [bool(info.get("diverged")) for info in ib] == [bool(info.get("diverged")) for info in is_]
