@@ -317,6 +317,7 @@ def test_distill_script_writes_a_run_the_tools_take(tmp_path, capsys):
 
 GAITS_RECIPE = REPO_ROOT / "training" / "experiments" / "distill_suite_gaits.yaml"
 WIDE_RECIPE = REPO_ROOT / "training" / "experiments" / "distill_suite_gaits_wide.yaml"
+ONE_TEACHER_RECIPE = REPO_ROOT / "training" / "experiments" / "distill_suite_one_teacher.yaml"
 
 
 @pytest.mark.parametrize(
@@ -333,6 +334,7 @@ WIDE_RECIPE = REPO_ROOT / "training" / "experiments" / "distill_suite_gaits_wide
         (WIDE_RECIPE, "adaptive_suite_distilled_gaits_wide", 0),
         (WIDE_RECIPE, "adaptive_suite_distilled_gaits_wide_seed1", 1),
         (WIDE_RECIPE, "adaptive_suite_distilled_gaits_wide_seed2", 2),
+        (ONE_TEACHER_RECIPE, "adaptive_suite_distilled_one_teacher", 0),
     ],
 )
 def test_the_shipped_students_are_their_recipes_picks(recipe, name, seed, monkeypatch):
@@ -386,3 +388,20 @@ def test_the_wide_recipe_is_the_gait_recipe_with_a_wider_student(monkeypatch):
     gaits, wide = DistillFile.read(GAITS_RECIPE), DistillFile.read(WIDE_RECIPE)
     assert gaits.config.net_arch == (256, 256) and wide.config.net_arch == (512, 512)
     assert wide == replace(gaits, config=replace(gaits.config, net_arch=(512, 512)))
+
+
+def test_the_one_teacher_recipe_is_the_gait_recipe_with_the_rules_one_teacher(monkeypatch):
+    monkeypatch.chdir(REPO_ROOT)  # the recipes' paths are relative to the repository
+    gaits, one = DistillFile.read(GAITS_RECIPE), DistillFile.read(ONE_TEACHER_RECIPE)
+    assert one.env == gaits.env and one.config == gaits.config
+    # the teacher: the first by the checkpoint rule over every kind of its validation record
+    record = json.loads((REPO_ROOT / "training" / "experiments" / "validation_teachers_lat1k.json").read_text())
+    assert record["validation_terrain_seeds"][0] == 10_060 and record["reset_seed_start"] == 5060
+    assert len(record["rows"]) == 3
+    first = min(record["rows"], key=lambda r: (r["falls"], -r["distance_mean"]))["policy"]
+    assert set(one.teachers) == set(KINDS) and set(one.teachers.values()) == {first}
+    # the gait teaches wherever it beats that teacher on the by-level record (validation terrain)
+    kept = {(k, lv) for k in KINDS for lv in range(1, 6)} - set(one.gait_teachers)
+    assert kept == {("blocks", 3), ("slopes", 1), ("slopes", 2), ("slopes", 3)} | {
+        ("stairs_down", lv) for lv in range(1, 5)
+    }
