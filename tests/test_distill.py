@@ -35,6 +35,7 @@ from quadctl.training.distill import (
     teacher_table,
     teachers_from_validation,
 )
+from quadctl.training.fanout import rank_key
 
 SUITE = REPO_ROOT / "training" / "experiments" / "distill_suite.yaml"
 FALL4 = REPO_ROOT / "policies" / "adaptive_suite_footholds_stairs_fall1m"
@@ -398,7 +399,7 @@ def test_the_one_teacher_recipe_is_the_gait_recipe_with_the_rules_one_teacher(mo
     record = json.loads((REPO_ROOT / "training" / "experiments" / "validation_teachers_lat1k.json").read_text())
     assert record["validation_terrain_seeds"][0] == 10_060 and record["reset_seed_start"] == 5060
     assert len(record["rows"]) == 3
-    first = min(record["rows"], key=lambda r: (r["falls"], -r["distance_mean"]))["policy"]
+    first = min(record["rows"], key=rank_key)["policy"]
     assert set(one.teachers) == set(KINDS) and set(one.teachers.values()) == {first}
     # the gait teaches wherever it beats that teacher on the by-level record (validation terrain)
     kept = {(k, lv) for k in KINDS for lv in range(1, 6)} - set(one.gait_teachers)
