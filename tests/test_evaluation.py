@@ -152,17 +152,19 @@ def test_evaluate_suite_through_evaluate_py_writes_every_row(tmp_path):
         "--suite", "--kinds", "stairs_up", "--levels", "1", "2", "--trials", "2", "--seconds", "1",
         "--model", str(REPO_ROOT / "policies" / "adaptive_suite"),
         "--perceptive-model", str(REPO_ROOT / "policies" / "adaptive_suite_perceptive"),
+        "--residual-model", str(REPO_ROOT / "policies" / "residual_suite"),
         "--suite-json", str(out), "--suite-table", str(tmp_path / "s.md"), "--suite-plot", str(tmp_path / "s.png"),
     ]  # fmt: skip
     assert script.main(argv) == 0
     record = json.loads(out.read_text())
     controllers = (
-        "Default gait", "Tuned fixed gait", "CasADi gait", "Tuned fixed gait + footholds", "Adaptive RL",
-        "Perceptive adaptive RL",
+        "Default gait", "Tuned fixed gait", "CasADi gait", "Tuned fixed gait + footholds", "Residual RL",
+        "Adaptive RL", "Perceptive adaptive RL",
     )  # fmt: skip
     assert [(r["controller"], r["level"]) for r in record["rows"]] == [(c, lv) for lv in (1, 2) for c in controllers]
     assert all(r["kind"] == "stairs_up" and r["trials"] == 2 for r in record["rows"])
     assert record["policies"] == {
+        "Residual RL": str(REPO_ROOT / "policies" / "residual_suite" / "policy"),
         "Adaptive RL": str(REPO_ROOT / "policies" / "adaptive_suite" / "policy"),
         "Perceptive adaptive RL": str(REPO_ROOT / "policies" / "adaptive_suite_perceptive" / "policy"),
     }
@@ -209,7 +211,8 @@ def test_evaluate_suite_passes_the_split_and_seeds_through_and_records_them(tmp_
     script = load_script("training/evaluate_suite.py")
     out = tmp_path / "v.json"
     common = [
-        "--model", "none", "--no-footholds", "--kinds", "blocks", "--levels", "4", "--trials", "2", "--seconds", "3",
+        "--model", "none", "--residual-model", "none", "--no-footholds", "--kinds", "blocks", "--levels", "4",
+        "--trials", "2", "--seconds", "3",
         "--suite-table", str(tmp_path / "v.md"), "--suite-plot", str(tmp_path / "v.png"),
     ]  # fmt: skip
     argv = [*common, "--split", "validation", "--seed-offset", "100", "--reset-seed-start", "5100"]

@@ -169,9 +169,8 @@ def test_config_validation_and_presets():
         TrainConfig(n_steps=100, n_envs=3, batch_size=64)
     with pytest.raises(ConfigError, match=r"learning_rte.*one of"):
         TrainConfig.from_dict({"learning_rte": 1e-3})
-    assert {"adaptive", "adaptive_batched", "command", "curriculum", "deployable", "go1", "obs_study", "quick"} <= set(
-        preset_names()
-    )
+    presets = {"adaptive", "adaptive_batched", "command", "curriculum", "curriculum_residual", "deployable", "go1"}
+    assert presets | {"obs_study", "quick"} <= set(preset_names())
     with pytest.raises(UnknownNameError, match=re.escape(", ".join(preset_names()))):  # every preset listed
         load_config("nonexistent")
     assert load_config("quick").total_timesteps <= 50_000
@@ -195,6 +194,15 @@ def test_config_validation_and_presets():
     assert perceptive.env.height_scan is not None and blind.env.height_scan is None
     assert perceptive.env.replace(height_scan=None) == blind.env
     assert perceptive.to_dict() | {"env": None} == blind.to_dict() | {"env": None}
+    # The residual curriculum preset is the blind one in the residual action mode, nothing else.
+    residual = load_config("curriculum_residual")
+    assert residual.env.action == "residual" and residual.env.action_dim == 12 and blind.env.action == "adaptive"
+    assert residual.env.replace(action="adaptive") == blind.env
+    assert residual.to_dict() | {"env": None} == blind.to_dict() | {"env": None}
+    shipped_residual = REPO_ROOT / "policies" / "residual_suite"
+    if (shipped_residual / "policy" / "env.json").is_file():  # the suite's residual row is that run
+        assert read_run_config(shipped_residual) == residual
+        assert load_policy(shipped_residual).env == residual.env
     # ... and the lifting one is the perceptive one plus the vertical residual scale.
     lifting = load_config("curriculum_perceptive_z")
     assert lifting.env.residual_scale_z == 0.04 and perceptive.env.residual_scale_z is None

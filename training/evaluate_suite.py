@@ -8,8 +8,9 @@ Rows per kind and level on test terrains: the default gait, the tuned fixed gait
 (gaits/search/, training/search_gait.py), the CasADi gait (gaits/casadi/, examples/tune_gait.py
 --suite), the tuned fixed gait with foothold heights from the terrain map
 (gaits/search_footholds/, training/search_gait.py --footholds; --no-footholds leaves it out), and
-the learned policies (--model, the blind adaptive policy; --perceptive-model, one
-with a height scan; --residual-model; --extra-model LABEL=PATH, any number, each a row LABEL).
+the learned policies (--model, the blind adaptive policy; --residual-model, the blind residual
+policy: foot residuals on the default gait; --perceptive-model, an adaptive policy with a height
+scan; --extra-model LABEL=PATH, any number, each a row LABEL).
 Writes JSON, a Markdown table and a PNG with the 95 % intervals (quadctl.suite_report).
 ``training/evaluate.py --suite`` runs this script.
 
@@ -153,8 +154,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--residual-model",
         type=path_or_none,
-        default=None,
-        help="a residual-only policy for a side-by-side row (default: none)",
+        default=POLICY_DIR / "residual_suite",
+        help="residual-only policy: 12 foot residuals on the default gait ('none' to skip)",
     )
     p.add_argument(
         "--extra-model",
