@@ -102,7 +102,7 @@ import numpy as np
 
 from quadctl import paths
 from quadctl.analytic_ik import analytic_ik
-from quadctl.cli import ArgumentParser, command, positive_float, positive_int
+from quadctl.cli import ArgumentParser, command, output_path, positive_float, positive_int
 from quadctl.controller import BaselineController
 from quadctl.envs import AdaptiveGaitEnv, EnvConfig, TerrainConfig
 from quadctl.fileio import write_json_atomic
@@ -494,7 +494,7 @@ def main(argv: list[str] | None = None) -> int:
         help="training config whose environment the suite section steps",
     )
     p.add_argument(
-        "--json", type=Path, default=Path("benchmarks/results/bench.json"), help="where to write the figures"
+        "--json", type=output_path, default=Path("benchmarks/results/bench.json"), help="where to write the figures"
     )
     args = p.parse_args(argv)
     sections = [x.strip() for x in args.sections.split(",") if x.strip()]

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quadctl.cli import ArgumentParser, command, positive_int
+from quadctl.cli import ArgumentParser, command, output_path, positive_int
 from quadctl.deploy import DeployRunner, RobotMeasurement
 from quadctl.envs.walk import make_env
 from quadctl.fileio import write_json_atomic
@@ -131,7 +131,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--repeats", type=positive_int, default=7, help="timed runs (medians of medians)")
     p.add_argument("--steps", type=positive_int, default=400, help="recorded 50 Hz steps per run")
     p.add_argument(
-        "--json", type=Path, default=REPO / "benchmarks" / "results" / "deploy.json", help="where to write the figures"
+        "--json",
+        type=output_path,
+        default=REPO / "benchmarks" / "results" / "deploy.json",
+        help="where to write the figures",
     )
     args = p.parse_args(argv)
 

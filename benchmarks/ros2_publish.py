@@ -45,7 +45,7 @@ from importlib.metadata import version
 from pathlib import Path
 
 from quadctl import paths
-from quadctl.cli import ArgumentParser, command, nonnegative_int, positive_float, positive_int
+from quadctl.cli import ArgumentParser, command, nonnegative_int, output_path, positive_float, positive_int
 from quadctl.robot import load_robot
 from quadctl.ros2.bag import BagRecorder
 from quadctl.ros2.bridge import BaselineDriver, Bridge, make_simulation
@@ -145,7 +145,10 @@ def main(argv: list[str] | None = None) -> int:
         "--domain-id", type=nonnegative_int, default=150 + os.getpid() % 80, help="DDS domain (loopback only)"
     )
     p.add_argument(
-        "--json", type=Path, default=Path("benchmarks/results/ros2_publish.json"), help="where to write the figures"
+        "--json",
+        type=output_path,
+        default=Path("benchmarks/results/ros2_publish.json"),
+        help="where to write the figures",
     )
     args = p.parse_args(argv)
 

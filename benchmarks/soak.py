@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int, positive_int
+from quadctl.cli import ArgumentParser, command, nonnegative_int, output_path, positive_int
 from quadctl.envs import AdaptiveGaitEnv
 from quadctl.fileio import write_json_atomic
 from quadctl.terrain import HARDEST_LEVEL
@@ -75,7 +75,9 @@ def main(argv: list[str] | None = None) -> int:
     p = ArgumentParser(description=__doc__)
     p.add_argument("--steps", type=positive_int, default=200_000, help="random-action environment steps")
     p.add_argument("--seed", type=nonnegative_int, default=0, help="seed of the actions and the resets")
-    p.add_argument("--json", type=Path, default=Path("benchmarks/results/soak.json"), help="where to write the figures")
+    p.add_argument(
+        "--json", type=output_path, default=Path("benchmarks/results/soak.json"), help="where to write the figures"
+    )
     args = p.parse_args(argv)
     result = soak(args.steps, args.seed)
     write_json_atomic(args.json, result)

@@ -43,7 +43,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int, positive_float
+from quadctl.cli import ArgumentParser, command, nonnegative_int, output_path, positive_float
 from quadctl.deploy import DeployRunner, RobotMeasurement
 from quadctl.envs.walk import TILT_LIMIT, make_env
 from quadctl.evaluation import FALL_HEIGHT
@@ -150,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--trial", type=nonnegative_int, default=0, help="evaluate.py's trial index (terrain 20000 + i)")
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds")
     p.add_argument("--no-compare", dest="compare", action="store_false", help="skip evaluate.py's trial")
-    p.add_argument("--json", type=Path, help="write the result here")
+    p.add_argument("--json", type=output_path, help="write the result here")
     p.add_argument(
         "--bag",
         type=Path,

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quadctl.cli import ArgumentParser, command, nonnegative_float, nonnegative_int, positive_float
+from quadctl.cli import ArgumentParser, command, nonnegative_float, nonnegative_int, output_path, positive_float
 from quadctl.envs import make_env
 from quadctl.envs.command_walk import CommandWalkEnv, command_terrain
 from quadctl.evaluation import write_video
@@ -219,9 +219,9 @@ def main(argv: list[str] | None = None) -> int:
         "--terrain-index", type=nonnegative_int, default=0, help="which test terrain (0 = the first test seed)"
     )
     p.add_argument("--seed", type=nonnegative_int, default=0, help="reset seed")
-    p.add_argument("--json", type=Path, default=Path("runs/follow_path.json"), help="where to write the results")
-    p.add_argument("--plot", type=Path, default=Path("runs/follow_path.png"), help="path vs trajectory PNG")
-    p.add_argument("--video", type=Path, help="MP4 of the run (tracking camera)")
+    p.add_argument("--json", type=output_path, default=Path("runs/follow_path.json"), help="where to write the results")
+    p.add_argument("--plot", type=output_path, default=Path("runs/follow_path.png"), help="path vs trajectory PNG")
+    p.add_argument("--video", type=output_path, help="MP4 of the run (tracking camera)")
     args = p.parse_args(argv)  # --speed, --laps, --size and --lookahead: positive_float checks them
     out = run(args)
     write_json_atomic(args.json, out)

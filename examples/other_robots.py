@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quadctl.cli import ArgumentParser, command, positive_float, positive_int
+from quadctl.cli import ArgumentParser, command, output_path, positive_float, positive_int
 from quadctl.controller import BaselineController
 from quadctl.errors import SimulationDivergedError
 from quadctl.gait import GaitRanges, TrotGait
@@ -209,7 +209,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per trial")
     p.add_argument("--repeats", type=positive_int, default=7, help="IK timing runs (medians)")
     p.add_argument("--ticks", type=positive_int, default=500, help="controller ticks per IK timing run (> 20)")
-    p.add_argument("--json", type=Path, default=Path("runs/other_robots.json"), help="where to write the figures")
+    p.add_argument(
+        "--json", type=output_path, default=Path("runs/other_robots.json"), help="where to write the figures"
+    )
     args = p.parse_args(argv)
 
     reference = load_robot("quadctl")

@@ -1,6 +1,6 @@
 """Does a perceptive policy use its height scan? The same trials with the scan, and with it set to 0.
 
-    python examples/scan_ablation.py                      # policies/adaptive_suite_perceptive, the README's rows
+    python examples/scan_ablation.py                      # policies/adaptive_suite_perceptive: docs/suite.md's rows
     python examples/scan_ablation.py --rows stairs_up:2 --trials 5
 
 Each row (``kind:level``) runs the policy on validation terrains (seeds from 10000, one per trial;
@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quadctl.cli import ArgumentParser, command, positive_float, positive_int
+from quadctl.cli import ArgumentParser, command, output_path, positive_float, positive_int
 from quadctl.envs.walk import QuadrupedWalkEnv
 from quadctl.evaluation import RowSummary, run_trial
 from quadctl.fileio import write_json_atomic
@@ -28,7 +28,7 @@ from quadctl.terrain import KINDS, LEVEL_RANGE
 from quadctl.training import load_policy
 
 REPO = Path(__file__).resolve().parent.parent
-#: The README's rows.
+#: The rows of docs/suite.md (Height scan).
 DEFAULT_ROWS = ("bumps:3", "blocks:3", "stairs_up:2", "stairs_down:1", "slopes:3")
 
 
@@ -50,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--trials", type=positive_int, default=10, help="trials per row and variant")
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per trial")
-    p.add_argument("--json", type=Path, default=Path("runs/scan_ablation.json"), help="where to write the rows")
+    p.add_argument("--json", type=output_path, default=Path("runs/scan_ablation.json"), help="where to write the rows")
     args = p.parse_args(argv)
     rows = args.rows
     trained = load_policy(args.model)

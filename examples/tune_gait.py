@@ -27,7 +27,7 @@ from pathlib import Path
 
 import yaml
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int, positive_float, positive_int
+from quadctl.cli import ArgumentParser, command, nonnegative_int, output_path, plain_name, positive_float, positive_int
 from quadctl.envs.config import EnvConfig
 from quadctl.evaluation import RowSummary, evaluate_row, trial_specs
 from quadctl.fileio import write_text_atomic
@@ -111,15 +111,17 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--speed", type=positive_float, default=0.4, help="required nominal speed for --objective cot [m/s]")
     p.add_argument("--clearance", type=positive_float, help="swing clearance [m] (default: bump height + 1 cm)")
-    p.add_argument("--name", default="tuned", help="name of the gait (and of its file, gaits/<name>.yaml)")
-    p.add_argument("--out", type=Path, help="gait YAML (default gaits/<name>.yaml)")
+    p.add_argument(
+        "--name", type=plain_name, default="tuned", help="name of the gait (and of its file, gaits/<name>.yaml)"
+    )
+    p.add_argument("--out", type=output_path, help="gait YAML (default gaits/<name>.yaml)")
     p.add_argument("--trials", type=positive_int, default=5, help="MuJoCo trials per row")
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per MuJoCo trial")
     p.add_argument(
         "--terrain-seed-start", type=nonnegative_int, default=30_000, help="held-out terrain seeds for the check"
     )
     p.add_argument("--no-verify", action="store_true", help="skip the MuJoCo check of the tuned gait")
-    p.add_argument("--json", type=Path, default=Path("runs/tune_gait.json"), help="where to write the report")
+    p.add_argument("--json", type=output_path, default=Path("runs/tune_gait.json"), help="where to write the report")
     p.add_argument("--suite", action="store_true", help="a calibrated gait for every suite kind and level")
     p.add_argument("--kinds", nargs="+", choices=KINDS, default=list(KINDS), help="with --suite: terrain kinds")
     p.add_argument(

@@ -14,7 +14,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int, positive_float, positive_int
+from quadctl.cli import ArgumentParser, command, nonnegative_int, output_path, positive_float, positive_int
 from quadctl.envs import EnvConfig, make_env
 from quadctl.evaluation import run_trials, trial_specs, write_video, zero_policy
 from quadctl.gait import PARAM_NAMES, load_gait
@@ -30,8 +30,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--terrain-seed", type=nonnegative_int, default=20_000, help="first rough terrain seed")
     p.add_argument("--world", type=Path, help="world XML for the rough runs instead of generated terrain")
     p.add_argument("--gait", type=Path, help="gait YAML (default: the robot's default parameters)")
-    p.add_argument("--video", type=Path, help="MP4 of the first rough trial (needs MUJOCO_GL=osmesa or egl)")
-    p.add_argument("--plot", type=Path, help="PNG of x(t) and the gait parameters")
+    p.add_argument("--video", type=output_path, help="MP4 of the first rough trial (needs MUJOCO_GL=osmesa or egl)")
+    p.add_argument("--plot", type=output_path, help="PNG of x(t) and the gait parameters")
     p.add_argument(
         "--bag",
         type=Path,

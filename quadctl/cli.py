@@ -31,6 +31,8 @@ import argparse
 import errno
 import functools
 import math
+import os
+import re
 import sys
 from collections.abc import Callable
 from contextvars import ContextVar
@@ -165,6 +167,35 @@ nonnegative_int = _typed("nonnegative_int", int, lambda v: v >= 0, "an integer >
 positive_float = _typed("positive_float", _float, lambda v: v > 0, "a finite number > 0")
 #: A finite number >= 0.
 nonnegative_float = _typed("nonnegative_float", _float, lambda v: v >= 0, "a finite number >= 0")
+
+
+#: A name that becomes one file or directory name (a run's, a gait's): letters, digits and
+#: ``_ - .``, not starting with ``.`` or ``-`` (so never a path, ``..`` or an option).
+plain_name = _typed(
+    "plain_name",
+    str,
+    lambda v: re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", v) is not None,
+    "a plain name: letters, digits, '_', '-' and '.', not starting with '.' or '-'",
+)
+
+
+def output_path(text: str) -> Path:
+    """A file a tool will write (its directories are created): refused at the door when it is a
+    directory or lies under a file or an unwritable directory, so that no finished run is lost
+    to a path that could not have been written."""
+    p = Path(text)
+    if p.is_dir():
+        raise argparse.ArgumentTypeError(f"{text!r} is a directory; allowed: a file path (its directory is created)")
+    existing = next(a for a in (p.absolute(), *p.absolute().parents) if a.exists())
+    if existing != p.absolute() and not existing.is_dir():
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: {existing} is a file, not a directory; allowed: a file path under directories"
+        )
+    if not os.access(existing if existing.is_dir() else existing.parent, os.W_OK | os.X_OK):
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: {existing} is not writable; allowed: a path in a writable directory"
+        )
+    return p
 
 
 def path_or_none(text: str) -> Path | None:

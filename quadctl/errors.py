@@ -21,7 +21,18 @@ class ConfigError(QuadctlError, ValueError):
         self.field = field
         self.value = value
         self.allowed = allowed
-        super().__init__(f"{owner}.{field} = {value!r} is invalid; allowed: {allowed}")
+        super().__init__(f"{owner}.{field} = {_shown(value)!r} is invalid; allowed: {allowed}")
+
+
+def _shown(value: object) -> object:
+    """``value`` as a message shows it: NumPy scalars and arrays as the Python numbers and lists
+    they hold (``0.9``, not ``np.float64(0.9)``), inside lists and tuples too."""
+    if isinstance(value, (list, tuple)):
+        return type(value)(_shown(v) for v in value)
+    tolist = getattr(value, "tolist", None)  # numpy.generic and numpy.ndarray, without importing NumPy
+    if callable(tolist) and type(value).__module__ == "numpy":
+        return tolist()
+    return value
 
 
 def reject_unknown_fields(owner: str, known: Iterable[str], data: Mapping[str, object]) -> None:
@@ -96,7 +107,8 @@ class ActionError(QuadctlError, ValueError):
 
 
 class SimulationDivergedError(QuadctlError):
-    """The physics diverged (MuJoCo BADQACC/BADQVEL/BADQPOS or a non-finite state)."""
+    """The physics diverged (MuJoCo BADQACC/BADQVEL/BADQPOS, a non-finite control: BADCTRL, or a
+    non-finite state)."""
 
     def __init__(self, reason: str, time: float) -> None:
         self.reason = reason

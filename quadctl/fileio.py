@@ -32,7 +32,9 @@ def partial_name(path: Path) -> Path:
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path to write ``path``'s content to; rename it onto ``path`` on success.
 
-    On an exception the temporary file is removed and the target is left as it was.
+    On an exception the temporary file is removed and the target is left as it was. An OS error
+    about the temporary file (a full disk, a target that is a directory) names the target, the
+    path the caller gave, instead.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -40,6 +42,11 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     try:
         yield tmp
         os.replace(tmp, target)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        if exc.errno is not None and exc.filename in (None, str(tmp), tmp):
+            raise type(exc)(exc.errno, exc.strerror, str(target)) from exc
+        raise
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

@@ -13,16 +13,19 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from quadctl.errors import ConfigError, ModelStructureError, SimulationDivergedError
+from quadctl.errors import ActionError, ConfigError, ModelStructureError, SimulationDivergedError
 from quadctl.robot import Robot
 from quadctl.terrain import Heightfield
 
 #: A foot counts as in contact above this normal force [N].
 CONTACT_FORCE_THRESHOLD = 0.5
+#: MuJoCo's warnings that end a step with SimulationDivergedError. BADCTRL: a non-finite or
+#: huge control, which MuJoCo answers by zeroing every control (the robot would go limp, silently).
 _DIVERGENCE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQACC,
     mujoco.mjtWarning.mjWARN_BADQVEL,
     mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADCTRL,
 )
 _DIVERGENCE_INDEX = tuple(int(w) for w in _DIVERGENCE_WARNINGS)
 _SENSOR_BIT = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
@@ -245,14 +248,24 @@ class Simulation:
         self.diverged_reason = None
 
     def set_joint_targets(self, q_target: np.ndarray) -> None:
-        """Set the position-servo targets (12,) [rad]."""
-        self.data.ctrl[self._act] = q_target
+        """Set the position-servo targets (12,) [rad].
+
+        Raises:
+            ActionError: a target is not finite (MuJoCo would clamp an infinite one to the servo's
+                range without a word, and answer a NaN by zeroing every control); the previous
+                targets stay.
+        """
+        q = np.asarray(q_target, dtype=float)
+        if not math.isfinite(q.dot(q)):  # one product: NaN and inf propagate
+            raise ActionError(f"joint targets must be finite; got {q.tolist()}")
+        self.data.ctrl[self._act] = q
 
     def step(self, nstep: int | None = None) -> None:
         """Run ``nstep`` physics steps (default: one controller period).
 
         Raises:
-            SimulationDivergedError: on a MuJoCo BADQACC/BADQVEL/BADQPOS warning or a
+            SimulationDivergedError: on a MuJoCo BADQACC/BADQVEL/BADQPOS warning, a BADCTRL
+                warning (a non-finite joint target: MuJoCo would zero every control), or a
                 non-finite state. MuJoCo's automatic reset is disabled, so nothing is hidden.
         """
         if self.diverged_reason is not None:

@@ -173,9 +173,14 @@ def test_members_take_their_terrain_kinds_reward_weights_as_single_environments(
     np.testing.assert_array_equal(batched.reset(), single.reset())
     rng = np.random.default_rng(3)
     seen: dict[str, set[float]] = {}
-    for _ in range(400):  # 100 steps an episode: at least four episodes each
+    for t in range(400):  # 100 steps an episode: at least four episodes each
         kinds = [env.unwrapped.terrain.spec.kind for env in single.envs]
         actions = rng.uniform(-1, 1, size=(4, 16)).astype(np.float32)
+        if t == 150:  # tip over a member not on blocks, in both: a fall at the suite's weight
+            i = next(i for i, kind in enumerate(kinds) if kind != "blocks")
+            for sim in (batched.sims[i], single.envs[i].unwrapped.sim):
+                sim.data.qpos[3:7] = (np.cos(0.6), np.sin(0.6), 0.0, 0.0)  # 69 deg of roll
+                sim.data.qvel[:] = 0.0
         _, infos = _step_alike(batched, single, actions)
         for kind, info in zip(kinds, infos, strict=True):
             seen.setdefault(kind, set()).add(info["reward/alive"])
@@ -187,7 +192,7 @@ def test_members_take_their_terrain_kinds_reward_weights_as_single_environments(
                 assert info["reward/forward"] <= 50.0 * 0.2
     assert seen["slopes"] == {5.0} and seen["blocks"] == {0.0} and seen["stairs_up"] == {0.0}
     assert seen.get("falls on blocks") == {-7.0}, seen  # the blocks fell, at their own weight
-    assert seen.get("other falls", {-50_000.0}) == {-50_000.0}  # the others at the suite's
+    assert seen["other falls"] == {-50_000.0}, seen  # the others fell too, at the suite's
     batched.close()
 
 

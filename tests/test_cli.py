@@ -16,7 +16,9 @@ from quadctl.cli import (
     ArgumentParser,
     command,
     nonnegative_float,
+    output_path,
     path_or_none,
+    plain_name,
     positive_float,
     positive_int,
     run_cli,
@@ -178,10 +180,24 @@ def test_argument_types_check_values_at_the_door(tmp_path):
         (positive_float, "nan"),
         (nonnegative_float, "-1e-9"),
         (path_or_none, str(tmp_path / "nope")),
+        (plain_name, "../x"),
+        (plain_name, "a/b"),
+        (plain_name, ".hidden"),
+        (plain_name, "-x"),
+        (plain_name, ""),
     ):
         with pytest.raises(argparse.ArgumentTypeError, match="allowed: "):
             parse(text)
     assert path_or_none("none") is None and path_or_none(str(tmp_path)) == tmp_path
+    assert plain_name("curriculum_seed0") == "curriculum_seed0" and plain_name("run-1.2") == "run-1.2"
+
+
+@pytest.mark.parametrize("tool", ["training/train_ppo.py", "training/distill.py", "examples/tune_gait.py"])
+def test_a_name_that_would_be_a_path_is_refused(tool, capsys):
+    """--name becomes runs/<name>/ or gaits/<name>.yaml: '../x' would write outside them."""
+    assert load_script(tool).main(["--name", "../x"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "argument --name: '../x' is invalid; allowed: a plain name" in err and "\n" not in err
 
 
 def test_an_option_without_help_text_is_refused():
@@ -196,3 +212,41 @@ def test_an_option_without_help_text_is_refused():
         return 0
 
     assert main([]) == 0 and main.__wrapped__([]) == 0
+
+
+def test_an_output_path_that_cannot_be_written_is_refused_at_the_door(tmp_path):
+    """Before a tool runs: not a directory, not under a file; a new file under new directories is
+    fine (they are created when it is written)."""
+    a_file = tmp_path / "f.txt"
+    a_file.write_text("x")
+    assert output_path(str(tmp_path / "new" / "dirs" / "out.json")) == tmp_path / "new" / "dirs" / "out.json"
+    assert output_path(str(a_file)) == a_file  # an existing file is overwritten
+    with pytest.raises(argparse.ArgumentTypeError, match=r"is a directory; allowed: a file path"):
+        output_path(str(tmp_path))
+    with pytest.raises(argparse.ArgumentTypeError, match=r"f\.txt is a file, not a directory; allowed: "):
+        output_path(str(a_file / "out.json"))
+
+
+def test_an_output_option_is_checked_before_the_work(tmp_path, capsys):
+    """evaluate.py with --json naming a directory: one line, status 2, and no trial run."""
+    evaluate = load_script("training/evaluate.py")
+    assert evaluate.main(["--trials", "1", "--seconds", "0.5", "--json", str(tmp_path)]) == 2
+    out, err = capsys.readouterr()
+    assert "argument --json" in err and "is a directory" in err and "trials" not in out
+
+
+def test_a_write_that_fails_names_the_target_not_its_temporary_file(tmp_path):
+    import errno
+
+    from quadctl.fileio import atomic_path
+
+    target = tmp_path / "out.json"
+    with pytest.raises(OSError) as info, atomic_path(target) as tmp:
+        tmp.write_text("partial")
+        raise OSError(errno.ENOSPC, "No space left on device")
+    assert info.value.errno == errno.ENOSPC and info.value.filename == str(target)
+    assert not target.exists() and not tmp.exists()
+    (tmp_path / "d.json").mkdir()
+    with pytest.raises(IsADirectoryError) as info, atomic_path(tmp_path / "d.json") as tmp:
+        tmp.write_text("{}")
+    assert info.value.filename == str(tmp_path / "d.json") and not tmp.exists()

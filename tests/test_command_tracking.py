@@ -180,3 +180,12 @@ def test_evaluate_commands_writes_its_tables_with_and_without_hold_params(tmp_pa
         assert all(z["trials"] == 2 for z in record["zero_command"].values())
     # The grid has no zero command: hold_params changes none of its trials.
     assert records[True]["results"] == records[False]["results"]
+    # It reaches the policy's zero-command trials (held parameters: the trunk stays closer to where
+    # it stood), and leaves the model-based controller's as they were.
+    assert {row.split(" | ")[0] for row in records[True]["zero_command"]} == {"Learned", "Model-based"}
+    for row, held in records[True]["zero_command"].items():
+        free = records[False]["zero_command"][row]
+        if row.startswith("Learned"):
+            assert held["max_displacement"] < free["max_displacement"], row
+        else:
+            assert held == free, row

@@ -297,15 +297,25 @@ def test_heading_hold_advances_with_the_commanded_yaw_rate(robot):
     for c in (tracking, reference, stuck):
         c.set_command(0.0, 0.0, rate)
     yaw = 0.3
+    right = np.array([False, True, False, True])  # FL, FR, RL, RR
+    previous = None
+    compared = 0
     for _ in range(40):
         a = tracking.step(dt, np.array([0.0, 0.0, yaw]))
         b = reference.step(dt, np.array([0.0, 0.0, 0.3]))
         d = stuck.step(dt, np.array([0.0, 0.0, 0.3]))
         np.testing.assert_allclose(a.p_feet_target, b.p_feet_target, atol=1e-12)
         yaw = (yaw + rate * dt + np.pi) % (2 * np.pi) - np.pi
-    # The stuck body lags the held heading: right legs (FR, RR) stride longer to turn it left.
-    stance = ~d.swing
-    assert not np.allclose(d.p_feet_target[stance], b.p_feet_target[stance])
+        # The stuck body lags the held heading (a left turn is due): over a tick in stance, the
+        # right feet sweep back faster than without the correction and the left feet slower.
+        offset = d.p_feet_target[:, 0] - b.p_feet_target[:, 0]
+        if previous is not None:
+            stance = ~d.swing & ~previous[1]
+            sweep = offset - previous[0]
+            assert (sweep[stance & right] < 0).all() and (sweep[stance & ~right] > 0).all()
+            compared += int(stance.sum())
+        previous = offset, d.swing.copy()
+    assert compared > 50  # stance ticks of every leg
 
 
 def test_step_length_is_an_additive_stroke_correction_under_a_command(robot):

@@ -343,4 +343,5 @@ def test_bench_deploy_section_reports_the_runner_step_of_the_deployable_policy(t
     result = json.loads(out.read_text())
     assert result["sections"] == ["deploy"] and result["deploy_policy"].endswith("deployable/policy")
     parts = result["deploy_policy_us_per_step"], result["deploy_controller_us_per_step"]
-    assert 0 < max(parts) < result["deploy_us_per_step"] and len(result["deploy_runs"]) == 1
+    # both parts measured (a timer that never ran reads 0), each a part of the whole step
+    assert 0 < min(parts) and max(parts) < result["deploy_us_per_step"] and len(result["deploy_runs"]) == 1

@@ -182,14 +182,18 @@ def test_each_environment_is_labelled_by_the_teacher_of_its_kind_and_level():
 
 def test_a_gait_teacher_refuses_what_the_action_cannot_reach():
     env_config = _env()
-    with pytest.raises(ConfigError, match="inside the gait ranges"):
+    with pytest.raises(
+        ConfigError,
+        match=r"GaitTeacher\.gait: cycle_time = 0\.9 is invalid; allowed: inside the gait ranges: "
+        r"cycle_time in \[0\.24, 0\.8\]$",
+    ):
         GaitTeacher(GaitParams(cycle_time=0.9), env_config)
+    with pytest.raises(ConfigError, match=r"step_height, cycle_time = \[0\.2, 0\.9\] is invalid"):
+        GaitTeacher(GaitParams(step_height=0.2, cycle_time=0.9), env_config)
     with pytest.raises(ConfigError, match="duty_factor"):
         GaitTeacher(GaitParams(duty_factor=0.6), env_config)
     with pytest.raises(ConfigError, match="delta"):
         GaitTeacher(GaitParams(), replace(env_config, param_action="offset"))
-    with pytest.raises(ConfigError, match=r"cycle_time in \[0.24, 0.8\]"):
-        GaitTeacher(GaitParams(cycle_time=0.9), env_config)
     late = replace(env_config, randomization=Randomization(latency_steps=(1, 2)))
     with pytest.raises(ConfigError, match="latency_steps"):
         GaitTeacher(GaitParams(), late)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -69,25 +70,31 @@ def test_command_option_is_checked_against_the_ranges():
 
 
 def test_tracking_reward_prefers_following_the_command():
-    """The same walk scores higher under the command it carries out than under the opposite one."""
-    totals = {}
+    """Each step's velocity-tracking term is the weight times exp(-|v_cmd - v_body|^2 / sigma) of
+    the trunk's body-frame velocity (read from MuJoCo here, not from the environment's sensors), and
+    a walk that carries out its command scores more under it than it would under the opposite one."""
     for vx in (0.3, -0.3):
         env = make_env(SMALL)
         env.reset(seed=2, options={"command": (vx, 0.0, 0.0)})
-        # drive the gait forward whatever the command: the first parameter delta alone cannot
-        # reverse a command-following gait, so compare the rewards of one command's own walk
-        total = 0.0
+        sim, w = env.unwrapped.sim, env.unwrapped.weights
+        velocity = np.zeros(6)
+        got, own, opposite = [], [], []
         for _ in range(100):
-            _, r, terminated, truncated, _ = env.step(np.zeros(16))
-            total += r
+            _, _, terminated, truncated, info = env.step(np.zeros(16))
+            mujoco.mj_objectVelocity(sim.model, sim.data, mujoco.mjtObj.mjOBJ_BODY, sim.trunk_id, velocity, 1)
+            v = velocity[3:6]
+            got.append(info["reward/tracking_lin"])
+            own.append(w.tracking_lin * np.exp(-((vx - v[0]) ** 2 + v[1] ** 2) / w.tracking_sigma))
+            opposite.append(w.tracking_lin * np.exp(-((-vx - v[0]) ** 2 + v[1] ** 2) / w.tracking_sigma))
             if terminated or truncated:
                 break
-        totals[vx] = (total, env.unwrapped.sim.data.qpos[0])
+        x = env.unwrapped.sim.data.qpos[0]
         env.close()
-    # each command moved the robot its own way ...
-    assert totals[0.3][1] > 0.2 and totals[-0.3][1] < -0.2
-    # ... and a tracking reward of a walk that follows its command is positive
-    assert totals[0.3][0] > 0 and totals[-0.3][0] > 0
+        assert len(got) == 100  # no fall
+        np.testing.assert_allclose(got, own, rtol=1e-9, atol=1e-12)
+        assert x * np.sign(vx) > 0.2  # the command moved the robot its own way
+        # after the command ramp, the walk that follows its command earns most of the term
+        assert np.mean(got[50:]) > 0.5 * w.tracking_lin > np.mean(opposite[50:])
 
 
 def test_commands_need_the_proprio_observation():

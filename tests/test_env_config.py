@@ -208,3 +208,11 @@ def test_for_trials_keeps_the_dynamics_and_changes_the_terrain():
     assert cfg.replace(terrain=FULL.terrain, episode_seconds=FULL.episode_seconds) == FULL
     flat = FULL.for_trials(5.0, world="flat")
     assert flat.terrain.world == "flat" and flat.terrain.seeds == () and flat.terrain.level == 3
+
+
+def test_config_errors_show_numpy_values_as_python_numbers():
+    """A message shows 0.9, not np.float64(0.9), inside lists and tuples too; the value stays."""
+    value = [np.float64(0.9), (np.int64(3), np.array([1.5, 2.0]))]
+    err = ConfigError("Owner", "field", value, "something else")
+    assert str(err) == "Owner.field = [0.9, (3, [1.5, 2.0])] is invalid; allowed: something else"
+    assert err.value is value

@@ -109,9 +109,33 @@ def test_reference_reward_terms(adaptive):
     assert info["reward/lateral"] == pytest.approx(-2.0 * abs(r.body_linvel[1]))
     rpy = np.degrees(quat_to_rpy(r.body_quat))
     assert info["reward/stability"] == pytest.approx(-2.0 * float(rpy @ rpy))
-    n = info["reward/contact"]
-    assert any(n == pytest.approx(0.2 * k - 0.5 * (4 - k)) for k in range(5))
     assert info["reward/fall"] == 0.0
+
+
+def test_reference_contact_term_counts_the_legs_whose_contact_matches_their_phase():
+    """+0.2 per leg in contact exactly when its gait phase is stance, -0.5 per other leg, by the
+    swing flags of the step's last controller tick (caught on the way out of the controller)."""
+    env = AdaptiveGaitEnv(terrain_seeds=[7])
+    env.reset(seed=2)
+    controller_step = env.controller.step
+    last = []
+
+    def spy(*args, **kwargs):
+        out = controller_step(*args, **kwargs)
+        last.append(out.swing.copy())
+        return out
+
+    env.controller.step = spy
+    seen = set()
+    for _ in range(60):
+        _, _, terminated, _, info = env.step(np.zeros(16))
+        assert not terminated
+        contact = env.sim.read().foot_contact == 1.0
+        k = int((contact != last[-1]).sum())
+        seen.add(k)
+        assert info["reward/contact"] == pytest.approx(0.2 * k - 0.5 * (4 - k))
+    env.close()
+    assert len(seen) >= 2  # the walk had steps with and without mismatched legs
 
 
 def test_robust_reward_caps_speed_and_penalises_the_fall():
@@ -137,9 +161,9 @@ def test_robust_reward_caps_speed_and_penalises_the_fall():
 
 
 def test_same_seed_gives_identical_1000_step_trajectory():
-    def rollout():
+    def rollout(seed=123):
         env = AdaptiveGaitEnv(terrain_seeds=[1, 2, 3])
-        obs, _ = env.reset(seed=123, options={"randomize": True})
+        obs, _ = env.reset(seed=seed, options={"randomize": True})
         rng = np.random.default_rng(5)
         out = [obs]
         for _ in range(1000):
@@ -149,7 +173,10 @@ def test_same_seed_gives_identical_1000_step_trajectory():
                 obs, _ = env.reset()
         return np.concatenate(out)
 
-    np.testing.assert_array_equal(rollout(), rollout())
+    first = rollout()
+    np.testing.assert_array_equal(first, rollout())
+    # ... and the seed is what fixes it: another seed starts elsewhere
+    assert not np.array_equal(first, rollout(124))
 
 
 @pytest.mark.parametrize(

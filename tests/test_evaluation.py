@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -226,3 +228,52 @@ def test_evaluate_suite_passes_the_split_and_seeds_through_and_records_them(tmp_
     # other terrains and starts: the tuned gait's trials differ
     tuned = [next(r for r in rec["rows"] if r["controller"] == "Tuned fixed gait") for rec in (record, default)]
     assert tuned[0]["distance_mean"] != tuned[1]["distance_mean"]
+
+
+@pytest.mark.parametrize(
+    ("script_path", "argv", "message"),
+    [
+        (
+            "training/evaluate_suite.py",
+            ["--model", "policies/residual_walk", "--residual-model", "none"],
+            r"--model .*residual_walk/policy: a policy trained with action 'residual', no height scan; "
+            r"allowed: a policy trained with action 'adaptive', no height scan",
+        ),
+        (
+            "training/evaluate_suite.py",
+            ["--model", "none", "--residual-model", "policies/adaptive_gait"],
+            r"--residual-model .*adaptive_gait/policy: a policy trained with action 'adaptive'.*"
+            r"allowed: a policy trained with action 'residual', no height scan",
+        ),
+        (
+            "training/evaluate_suite.py",
+            ["--model", "none", "--residual-model", "none", "--perceptive-model", "policies/adaptive_suite"],
+            r"--perceptive-model .*adaptive_suite/policy: .* no height scan; "
+            r"allowed: a policy trained with action 'adaptive', a height scan",
+        ),
+        (
+            "training/evaluate.py",
+            ["--model", "none", "--residual-model", "policies/adaptive_gait"],
+            r"--residual-model .*adaptive_gait/policy: .*allowed: a policy trained with action 'residual'$",
+        ),
+    ],
+)
+def test_a_policy_of_another_kind_than_its_row_is_refused_before_any_trial(
+    tmp_path, capsys, script_path, argv, message
+):
+    """A row's label says what kind of policy it holds: a policy of another kind given to its option
+    is one line and status 2, before a trial runs or a file is written."""
+    from conftest import REPO_ROOT, load_script
+
+    argv = [a if not a.startswith("policies/") else str(REPO_ROOT / a) for a in argv]
+    out = tmp_path / "out.json"
+    argv += ["--trials", "1", "--seconds", "0.5"]  # short, should the check ever let it run
+    if script_path.endswith("evaluate_suite.py"):
+        argv += ["--no-footholds", "--kinds", "bumps", "--levels", "1", "--suite-json", str(out)]
+        argv += ["--suite-table", str(tmp_path / "t.md"), "--suite-plot", str(tmp_path / "t.png")]
+    else:
+        argv += ["--json", str(out), "--plot", str(tmp_path / "xt.png")]
+    assert load_script(script_path).main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and re.search(message, err[0]), err
+    assert not out.exists()

@@ -69,7 +69,7 @@ def test_grid_order_and_scale():
     ("fields", "match"),
     [
         ({"x": ()}, "at least one offset"),
-        ({"y": [0.0, 3.0]}, r"x|y"),
+        ({"y": [0.0, 3.0]}, r"HeightScan\.y = \[0\.0, 3\.0\] .*\[-2, 2\] m"),
         ({"x": "0.1"}, "x"),
         ({"x": [0.0, float("nan")]}, "x"),
         ({"clip": 0.0}, "clip"),

@@ -351,5 +351,6 @@ def test_inline_closed_form_step_is_bitwise_the_closed_form_step(robot_name):
         assert (got is None) == (ref is None)
         n_none += ref is None
         if ref is not None:
-            assert np.array_equal(np.array(got), np.array(ref))
+            # bitwise: a view of the bits, so that -0.0 and 0.0 differ
+            np.testing.assert_array_equal(np.array(got).view(np.uint64), np.array(ref).view(np.uint64))
     assert 20 < n_none < 280

@@ -437,6 +437,26 @@ def test_an_observation_of_another_length_is_refused_by_the_policy(tiny_run):
         trained.policy(np.zeros(65))
 
 
+def test_observations_of_the_wrong_axes_or_not_finite_are_typed_errors(tiny_run):
+    """One observation to a call, a batch to batch(), finite entries: else a typed error naming what
+    is allowed (not torch's reshape or matmul error, and not a NaN action)."""
+    from quadctl.policy_format import ObservationShapeError, ObservationValueError
+
+    policy = load_policy(tiny_run).policy
+    with pytest.raises(ObservationShapeError, match=r"shape \(2, 69\); allowed for a call: shape \(69,\)$"):
+        policy(np.zeros((2, 69)))
+    for obs in (np.zeros(69), np.zeros((1, 2, 69))):
+        with pytest.raises(ObservationShapeError, match=r"allowed for batch\(\): shape \(batch, 69\)$"):
+            policy.batch(obs)
+    bad = np.zeros(69)
+    bad[[3, 40]] = np.nan, np.inf
+    with pytest.raises(ObservationValueError, match=r"2 NaN or infinite entries \(flat indices \[3, 40\]\)"):
+        policy(bad)
+    with pytest.raises(ObservationValueError, match=r"flat indices \[72\]"):
+        policy.batch(np.stack([np.zeros(69), np.r_[np.zeros(3), np.nan, np.zeros(65)]]))
+    assert policy.batch(np.zeros((2, 69))).shape == (2, 16) and policy(np.zeros(69)).shape == (16,)
+
+
 @pytest.mark.parametrize(
     ("make", "message"),
     [

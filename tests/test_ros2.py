@@ -360,6 +360,8 @@ def test_cli_help_documents_the_bridge(capsys):
         (["--seconds", "-1"], "argument --seconds: '-1' is invalid"),
         (["--rate", "tf25"], "argument --rate: expected TOPIC=HZ (e.g. /tf=25); got 'tf25'"),
         (["--world", "nope.xml"], "nope.xml"),
+        (["--domain-id", "999"], "argument --domain-id: '999' is invalid; allowed: an integer in [0, 232]"),
+        (["--domain-id", "-1"], "argument --domain-id: '-1' is invalid; allowed: an integer in [0, 232]"),
     ],
 )
 def test_bridge_cli_errors_are_one_line_and_status_2(args, message, capsys):

@@ -10,7 +10,7 @@ import quadctl.sim as sim_module
 from quadctl import paths
 from quadctl.controller import BaselineController
 from quadctl.envs import AdaptiveGaitEnv
-from quadctl.errors import SimulationDivergedError
+from quadctl.errors import ActionError, SimulationDivergedError
 from quadctl.evaluation import run_trial, zero_policy
 from quadctl.gait import GaitParams
 from quadctl.sim import PACKED_SIZE, Simulation, finish_packed, quat_to_rpy, sensors_are_stateless
@@ -68,12 +68,38 @@ def test_divergence_is_reported_not_reset(robot):
         sim.step()
 
 
-def test_nan_control_is_caught(robot):
+def test_nan_state_is_caught(robot):
     world = build_world(seed=0)
     sim, _, q0 = _standing_sim(robot, world)
     sim.reset(q0)
     sim.data.qpos[0] = np.nan
-    with pytest.raises(SimulationDivergedError):
+    with pytest.raises(SimulationDivergedError, match=r"BADQ|non-finite"):
+        sim.step()
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_joint_target_is_refused_and_the_previous_targets_stay(robot, bad):
+    """MuJoCo clamps an infinite control to the servo's range and answers a NaN by zeroing every
+    control: both would walk on silently."""
+    world = build_world(seed=0)
+    sim, _, q0 = _standing_sim(robot, world)
+    sim.reset(q0)
+    sim.set_joint_targets(q0)
+    before = sim.data.ctrl.copy()
+    targets = q0.copy()
+    targets[4] = bad
+    with pytest.raises(ActionError, match=r"joint targets must be finite; got \["):
+        sim.set_joint_targets(targets)
+    np.testing.assert_array_equal(sim.data.ctrl, before)
+
+
+def test_non_finite_control_written_past_the_setter_is_caught_not_zeroed(robot):
+    world = build_world(seed=0)
+    sim, _, q0 = _standing_sim(robot, world)
+    sim.reset(q0)
+    sim.set_joint_targets(q0)
+    sim.data.ctrl[4] = np.nan
+    with pytest.raises(SimulationDivergedError, match="BADCTRL"):
         sim.step()
 
 

@@ -70,5 +70,5 @@ def test_bad_member_is_refused(member):
 
 @pytest.mark.parametrize("n", [0, -2, 1.5, True])
 def test_bad_size_is_refused(n):
-    with pytest.raises(ConfigError, match="n"):
+    with pytest.raises(ConfigError, match=r"HeightfieldStack\.n = .* allowed: an integer >= 1"):
         HeightfieldStack(n)

@@ -35,9 +35,11 @@ def test_levels_respect_their_bump_height_and_slope(level):
 
 
 def test_terrain_is_seeded_and_seeds_differ():
-    a = generate_terrain(TerrainSpec(seed=5))
-    b = generate_terrain(TerrainSpec(seed=5, x_max=13.0))
+    # Two generations, not the cache's one object twice.
+    a = generate_terrain.__wrapped__(TerrainSpec(seed=5))
+    b = generate_terrain.__wrapped__(TerrainSpec(seed=5))
     c = generate_terrain(TerrainSpec(seed=6))
+    assert a is not b
     np.testing.assert_array_equal(a.heights, b.heights)
     assert np.abs(a.heights - c.heights).max() > 0.01
 
@@ -152,8 +154,10 @@ SUITE = dict(x_min=-1.0, x_max=20.0, half_width=2.0, pad=2.0, finish=8.0)
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_every_kind_is_seeded_and_different_per_seed(kind):
-    a = generate_terrain(TerrainSpec(seed=5, level=3, kind=kind, **SUITE)).heights
-    b = generate_terrain(TerrainSpec(seed=5, level=3, kind=kind, **SUITE)).heights
+    # Two generations, not the cache's one object twice.
+    a = generate_terrain.__wrapped__(TerrainSpec(seed=5, level=3, kind=kind, **SUITE)).heights
+    b = generate_terrain.__wrapped__(TerrainSpec(seed=5, level=3, kind=kind, **SUITE)).heights
+    assert a is not b
     c = generate_terrain(TerrainSpec(seed=6, level=3, kind=kind, **SUITE)).heights
     np.testing.assert_array_equal(a, b)
     assert np.abs(a - c).max() > 0.005

@@ -28,7 +28,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int
+from quadctl.cli import ArgumentParser, command, nonnegative_int, plain_name
 from quadctl.errors import UsageError
 from quadctl.fileio import sha256_file, write_json_atomic, write_text_atomic
 from quadctl.policy_format import POLICY_DIR, WEIGHTS_FILE
@@ -42,7 +42,7 @@ from quadctl.training.policies import CONFIG_FILE, safe_policy_dir
 def main(argv: list[str] | None = None) -> int:
     p = ArgumentParser(description=__doc__)
     p.add_argument("--config", type=Path, required=True, help="the distillation file (YAML)")
-    p.add_argument("--name", required=True, help="run name: writes runs/<name>/")
+    p.add_argument("--name", type=plain_name, required=True, help="run name: writes runs/<name>/")
     p.add_argument("--runs-dir", type=Path, default=Path("runs"), help="parent directory of the run (default: runs)")
     p.add_argument("--seed", type=nonnegative_int, help="override the file's distill.seed")
     args = p.parse_args(argv)

@@ -44,6 +44,7 @@ from quadctl.cli import (
     add_workers_argument,
     command,
     nonnegative_int,
+    output_path,
     path_or_none,
     positive_float,
     positive_int,
@@ -56,7 +57,7 @@ from quadctl.gait import GaitParams, load_gait
 from quadctl.parallel import make_executor
 from quadctl.splits import SPLITS, check_split
 from quadctl.terrain import DEFAULT_LEVEL, LEVEL_RANGE
-from quadctl.training import load_policy
+from quadctl.training import load_policy, require_policy_kind
 from quadctl.training.fanout import RowJob, evaluate_rows, policy_files
 
 POLICY_DIR = Path(__file__).resolve().parent.parent / "policies"
@@ -140,9 +141,9 @@ def main(argv: list[str] | None = None) -> int:
         "policy's course); wide enough that trials started up to 0.2 rad off the x axis stay on it",
     )
     p.add_argument("--gait", type=Path, help="YAML gait parameters for the baseline rows (examples/tune_gait.py)")
-    p.add_argument("--json", type=Path, default=Path("runs/evaluation.json"), help="where to write the rows")
-    p.add_argument("--plot", type=Path, default=Path("runs/evaluation_xt.png"), help="x(t) plot of every trial")
-    p.add_argument("--video", type=Path, help="MP4 of the first rough trial of the adaptive policy")
+    p.add_argument("--json", type=output_path, default=Path("runs/evaluation.json"), help="where to write the rows")
+    p.add_argument("--plot", type=output_path, default=Path("runs/evaluation_xt.png"), help="x(t) plot of every trial")
+    p.add_argument("--video", type=output_path, help="MP4 of the first rough trial of the adaptive policy")
     add_ray_argument(p, "the rows")
     p.add_argument(
         "--bag",
@@ -181,7 +182,9 @@ def main(argv: list[str] | None = None) -> int:
     trained_main = None
     if args.model is not None:
         trained_main = load_policy(args.model, normalize_path=args.normalize, trust=args.trust_pickle)
-    trained_residual = None if args.residual_model is None else load_policy(args.residual_model)
+    trained_residual = None
+    if args.residual_model is not None:
+        trained_residual = require_policy_kind(load_policy(args.residual_model), "--residual-model", action="residual")
     robots = {t.env.robot for t in (trained_main, trained_residual) if t is not None}
     if len(robots) > 1:
         p.error(f"--model and --residual-model are for different robots ({', '.join(sorted(robots))}): give one robot")

@@ -34,6 +34,7 @@ from quadctl.cli import (
     command,
     nonnegative_float,
     nonnegative_int,
+    output_path,
     path_or_none,
     positive_float,
     positive_int,
@@ -116,9 +117,9 @@ def main(argv: list[str] | None = None) -> int:
         help="run the policy with its commands' hold_params on: under the zero command the gait keeps its "
         "parameters (the policy's parameter deltas are ignored, its residuals act)",
     )
-    p.add_argument("--json", type=Path, default=Path("runs/commands.json"), help="where to write the results")
-    p.add_argument("--table", type=Path, default=Path("runs/commands.md"), help="where to write the table")
-    p.add_argument("--plot", type=Path, default=Path("runs/commands.png"), help="where to write the heat map")
+    p.add_argument("--json", type=output_path, default=Path("runs/commands.json"), help="where to write the results")
+    p.add_argument("--table", type=output_path, default=Path("runs/commands.md"), help="where to write the table")
+    p.add_argument("--plot", type=output_path, default=Path("runs/commands.png"), help="where to write the heat map")
     args = p.parse_args(argv)
     if args.seconds <= args.settle:
         p.error(f"--seconds {args.seconds:g} must exceed --settle {args.settle:g}")

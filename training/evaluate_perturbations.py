@@ -36,6 +36,7 @@ from quadctl.cli import (
     add_workers_argument,
     command,
     nonnegative_int,
+    output_path,
     path_or_none,
     positive_float,
     positive_int,
@@ -109,8 +110,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--terrain-seed-start", type=nonnegative_int, default=SPLITS["test"].start, help="first test terrain seed"
     )
-    p.add_argument("--json", type=Path, default=Path("runs/perturbations.json"), help="where to write the rows")
-    p.add_argument("--table", type=Path, default=Path("runs/perturbations.md"), help="where to write the table")
+    p.add_argument("--json", type=output_path, default=Path("runs/perturbations.json"), help="where to write the rows")
+    p.add_argument("--table", type=output_path, default=Path("runs/perturbations.md"), help="where to write the table")
     add_ray_argument(p, "the rows")
     add_workers_argument(p, "the rows")
     args = p.parse_args(argv)  # --trials and --seconds: positive_int and positive_float check them

@@ -31,6 +31,7 @@ from quadctl.cli import (
     add_workers_argument,
     command,
     nonnegative_int,
+    output_path,
     path_or_none,
     positive_float,
     positive_int,
@@ -42,7 +43,7 @@ from quadctl.parallel import make_executor
 from quadctl.suite import CASADI_ROW, SUITE_LEVELS
 from quadctl.suite_report import FOOTHOLD_ROW, RESET_SEED_START, run_suite, write_report
 from quadctl.terrain import KINDS, LEVEL_RANGE
-from quadctl.training import load_policy
+from quadctl.training import load_policy, require_policy_kind
 
 REPO = Path(__file__).resolve().parent.parent
 POLICY_DIR = REPO / "policies"
@@ -63,9 +64,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--levels", nargs="+", type=int, choices=LEVEL_RANGE, default=list(SUITE_LEVELS), help="levels of the suite"
     )
-    p.add_argument("--suite-json", type=Path, default=Path("runs/suite.json"), help="where to write the rows")
-    p.add_argument("--suite-table", type=Path, default=Path("runs/suite.md"), help="where to write the table")
-    p.add_argument("--suite-plot", type=Path, default=Path("runs/suite.png"), help="where to write the plot")
+    p.add_argument("--suite-json", type=output_path, default=Path("runs/suite.json"), help="where to write the rows")
+    p.add_argument("--suite-table", type=output_path, default=Path("runs/suite.md"), help="where to write the table")
+    p.add_argument("--suite-plot", type=output_path, default=Path("runs/suite.png"), help="where to write the plot")
 
 
 def labelled_path(text: str) -> tuple[str, Path]:
@@ -91,14 +92,16 @@ def run(args: argparse.Namespace) -> int:
         gaits[FOOTHOLD_ROW] = _gait_files(GAITS / "search_footholds")
         footholds[FOOTHOLD_ROW] = Footholds()
     policies = {}
+    # (row, option, policy path, the action and height scan the row's label promises)
     rows_of = (
-        ("Residual RL", args.residual_model),
-        ("Adaptive RL", args.model),
-        ("Perceptive adaptive RL", args.perceptive_model),
+        ("Residual RL", "--residual-model", args.residual_model, "residual", False),
+        ("Adaptive RL", "--model", args.model, "adaptive", False),
+        ("Perceptive adaptive RL", "--perceptive-model", args.perceptive_model, "adaptive", True),
     )
-    for name, path in rows_of:
+    for name, option, path, action, perceptive in rows_of:
         if path is not None:  # a missing path was refused by path_or_none
-            policies[name] = load_policy(Path(path))
+            trained = load_policy(Path(path))
+            policies[name] = require_policy_kind(trained, option, action=action, perceptive=perceptive)
     for name, path in getattr(args, "extra_model", None) or []:
         if name in policies or name in gaits:
             taken = [*gaits, *policies]

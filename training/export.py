@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from quadctl.cli import ArgumentParser, command, nonnegative_float, positive_int
+from quadctl.cli import ArgumentParser, command, nonnegative_float, output_path, positive_int
 from quadctl.fileio import atomic_path, write_json_atomic
 from quadctl.policy_format import ONNX_FILE, build_onnx, read_policy_dir, record_observations
 from quadctl.policy_format.actor import TorchPolicy
@@ -76,14 +76,16 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="allow --from-sb3 to unpickle SB3's files (executes code from them: only files you made)",
     )
-    p.add_argument("--out", type=Path, help="write the ONNX file here instead of into DIRECTORY (manifest untouched)")
+    p.add_argument(
+        "--out", type=output_path, help="write the ONNX file here instead of into DIRECTORY (manifest untouched)"
+    )
     p.add_argument(
         "--observations", type=positive_int, default=10_000, help="recorded observations of the parity check"
     )
     p.add_argument(
         "--tolerance", type=nonnegative_float, default=TOLERANCE, help="largest allowed |ONNX - torch| action"
     )
-    p.add_argument("--json", type=Path, help="write the parity figures here")
+    p.add_argument("--json", type=output_path, help="write the parity figures here")
     args = p.parse_args(argv)
 
     if args.from_sb3 is not None:

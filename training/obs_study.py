@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import asdict
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, command, nonnegative_int, positive_float, positive_int
+from quadctl.cli import ArgumentParser, command, nonnegative_int, output_path, positive_float, positive_int
 from quadctl.envs.config import EnvConfig
 from quadctl.errors import CheckpointError
 from quadctl.evaluation import Policy, RowSummary, evaluate_row, trial_specs
@@ -51,7 +51,7 @@ def main(argv: list[str] | None = None) -> int:
         default=SPLITS["validation"].start,
         help="first unseen terrain seed (validation seeds only, see quadctl.splits)",
     )
-    p.add_argument("--json", type=Path, default=Path("runs/obs_study.json"), help="where to write the rows")
+    p.add_argument("--json", type=output_path, default=Path("runs/obs_study.json"), help="where to write the rows")
     p.add_argument(
         "--trust-pickle",
         action="store_true",

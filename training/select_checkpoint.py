@@ -331,7 +331,9 @@ def main(argv: list[str] | None = None) -> int:
             print_row(rows[-1])
     if not rows:
         raise CheckpointError(
-            args.run_dir / "checkpoints", f"no complete checkpoint at or after step {args.min_step} to select from"
+            args.run_dir / "checkpoints",
+            f"no complete checkpoint at or after step {args.min_step} to select from; allowed: a run directory "
+            "with a complete checkpoint (checkpoints/step_<N>/) at or after --min-step",
         )
     best = choose_tracking(rows) if tracking else choose_corner(rows) if args.corner else choose(rows)
     record = {

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import yaml
 
-from quadctl.cli import ArgumentParser, command
+from quadctl.cli import ArgumentParser, command, output_path
 from quadctl.errors import UsageError
 from quadctl.fileio import write_json_atomic
 from quadctl.suite import CASADI_ROW
@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--casadi-gaits", type=Path, default=REPO / "gaits" / "casadi", help="CasADi gait files (their shares)"
     )
-    p.add_argument("--json", type=Path, help="write every cell here")
+    p.add_argument("--json", type=output_path, help="write every cell here")
     args = p.parse_args(argv)
     if not args.controller and not args.casadi:
         raise UsageError("nothing to check: give --controller LABEL (repeatable), --casadi, or both")

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from quadctl.cli import ArgumentParser, command
+from quadctl.cli import ArgumentParser, command, output_path
 from quadctl.errors import UsageError
 from quadctl.fileio import write_json_atomic, write_text_atomic
 
@@ -134,8 +134,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--evaluations", type=Path, nargs="+", help="one training/evaluate.py JSON per run, same order")
     p.add_argument("--controller", default="Adaptive RL", help="the evaluation rows to pool (their controller)")
     p.add_argument("--reference", type=Path, help="a run whose wall clock the others are measured against")
-    p.add_argument("--json", type=Path, help="write the summary here")
-    p.add_argument("--table", type=Path, help="write the Markdown table here")
+    p.add_argument("--json", type=output_path, help="write the summary here")
+    p.add_argument("--table", type=output_path, help="write the Markdown table here")
     args = p.parse_args(argv)
     if args.evaluations is not None and len(args.evaluations) != len(args.runs):
         p.error(f"--evaluations gives {len(args.evaluations)} files for {len(args.runs)} runs (one per run)")

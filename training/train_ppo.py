@@ -28,7 +28,7 @@ import sys
 import time
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, add_ray_argument, command, positive_int
+from quadctl.cli import ArgumentParser, add_ray_argument, command, plain_name, positive_int
 from quadctl.envs.config import ACTION_MODES, OBSERVATIONS
 from quadctl.errors import UsageError
 from quadctl.parallel import make_executor
@@ -42,7 +42,7 @@ def parse_args(argv: list[str] | None = None):
     p = ArgumentParser(description=__doc__)
     p.add_argument("--config", default="adaptive", help=f"preset ({', '.join(preset_names())}) or a YAML path")
     p.add_argument("--env", choices=sorted(ACTION_MODES), help="override the environment's action mode")
-    p.add_argument("--name", help="run name (default: <config>-<action>-<time>)")
+    p.add_argument("--name", type=plain_name, help="run name (default: <config>-<action>-<time>)")
     p.add_argument("--runs-dir", default="runs", type=Path, help="parent directory of the run (default: runs)")
     p.add_argument("--steps", type=positive_int, help="override total_timesteps (with --resume: of an unfinished run)")
     p.add_argument("--seed", type=int, help="override the seed")

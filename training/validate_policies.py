@@ -27,6 +27,7 @@ from quadctl.cli import (
     add_workers_argument,
     command,
     nonnegative_int,
+    output_path,
     positive_float,
     positive_int,
 )
@@ -51,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per trial")
     p.add_argument("--seed-start", type=nonnegative_int, default=SEED_START, help="first validation terrain seed")
     p.add_argument("--reset-seed-start", type=nonnegative_int, default=RESET_SEED_START, help="first reset seed")
-    p.add_argument("--json", type=Path, help="where to write the rows")
+    p.add_argument("--json", type=output_path, help="where to write the rows")
     add_ray_argument(p, "the policies' trials")
     add_workers_argument(p, "the policies' trials")
     args = p.parse_args(argv)

@@ -44,7 +44,13 @@ from quadctl.policy_format.directory import (
     read_policy_dir,
     write_policy_dir,
 )
-from quadctl.policy_format.errors import ManifestError, ObservationShapeError, PolicyFormatError, UntrustedPickleError
+from quadctl.policy_format.errors import (
+    ManifestError,
+    ObservationShapeError,
+    ObservationValueError,
+    PolicyFormatError,
+    UntrustedPickleError,
+)
 from quadctl.policy_format.manifest import MANIFEST_FILE, read_manifest, read_verified
 from quadctl.policy_format.network import NETWORK_FILE, WEIGHTS_FILE, NetworkLayout
 from quadctl.policy_format.normalization import NORMALIZATION_FILE, Normalization
@@ -75,6 +81,7 @@ __all__ = [
     "NetworkLayout",
     "Normalization",
     "ObservationShapeError",
+    "ObservationValueError",
     "PolicyData",
     "PolicyFormatError",
     "TorchPolicy",

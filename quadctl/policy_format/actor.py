@@ -18,7 +18,7 @@ import torch
 from torch import nn
 
 from quadctl.policy_format.directory import PolicyData, read_policy_dir
-from quadctl.policy_format.errors import ObservationShapeError
+from quadctl.policy_format.errors import ObservationShapeError, ObservationValueError
 from quadctl.policy_format.network import NetworkLayout
 
 _ACTIVATIONS: dict[str, type[nn.Module]] = {"tanh": nn.Tanh, "relu": nn.ReLU}
@@ -93,17 +93,41 @@ class TorchPolicy:
             )
         return np.clip((obs - self._mean) / self._std, -self._clip, self._clip)
 
+    def _checked(self, obs: np.ndarray, ndim: int, what: str) -> np.ndarray:
+        obs = np.asarray(obs)
+        if obs.ndim != ndim:
+            shape = f"({self.observation_dim},)" if ndim == 1 else f"(batch, {self.observation_dim})"
+            raise ObservationShapeError(f"observation of shape {obs.shape}; allowed for {what}: shape {shape}")
+        flat = obs.reshape(-1).astype(float)
+        if not np.isfinite(flat.dot(flat)):  # one product: NaN and inf propagate
+            bad = np.flatnonzero(~np.isfinite(obs.reshape(-1)))
+            raise ObservationValueError(
+                f"observation with {bad.size} NaN or infinite entries (flat indices {bad[:8].tolist()}); "
+                "allowed: finite numbers"
+            )
+        return obs
+
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        """(action_dim,) float32 action of one (observation_dim,) raw observation."""
-        norm = self.normalize(np.asarray(obs)).astype(np.float32)
+        """(action_dim,) float32 action of one (observation_dim,) raw observation.
+
+        Raises:
+            ObservationShapeError: not one observation of ``observation_dim``.
+            ObservationValueError: NaN or infinite entries.
+        """
+        norm = self.normalize(self._checked(obs, 1, "a call")).astype(np.float32)
         with torch.no_grad():
             action = self.actor(torch.as_tensor(norm.reshape(1, self.observation_dim))).numpy()
         return np.clip(action.reshape(self.action_dim), self._low, self._high)
 
     def batch(self, obs: np.ndarray) -> np.ndarray:
         """(batch, action_dim) actions of (batch, observation_dim) observations, in one forward pass
-        (float32 results may differ from one-at-a-time calls in the last bits: other kernels)."""
-        norm = self.normalize(np.asarray(obs)).astype(np.float32)
+        (float32 results may differ from one-at-a-time calls in the last bits: other kernels).
+
+        Raises:
+            ObservationShapeError: not a (batch, observation_dim) array.
+            ObservationValueError: NaN or infinite entries.
+        """
+        norm = self.normalize(self._checked(obs, 2, "batch()")).astype(np.float32)
         with torch.no_grad():
             action = self.actor(torch.as_tensor(norm)).numpy()
         return np.clip(action, self._low, self._high)

@@ -39,4 +39,9 @@ class UntrustedPickleError(CheckpointError):
 
 
 class ObservationShapeError(QuadctlError, ValueError):
-    """An observation given to a policy does not have the length the policy was trained on."""
+    """An observation given to a policy does not have the length the policy was trained on, or
+    not the number of axes the call takes (one observation, or a batch of them)."""
+
+
+class ObservationValueError(QuadctlError, ValueError):
+    """An observation given to a policy holds NaN or infinite entries (its action would be NaN)."""

@@ -74,7 +74,7 @@ def read_manifest(directory: Path) -> dict[str, str]:
     """The ``files`` mapping (name -> hex SHA-256) of ``directory``'s manifest, checked for form."""
     path = Path(directory) / MANIFEST_FILE
     if not Path(directory).is_dir():
-        raise ManifestError(directory, "no such policy directory")
+        raise ManifestError(directory, "no such policy directory; allowed: a directory holding manifest.json")
     if path.is_symlink() or not path.is_file():
         raise ManifestError(path, "missing: a policy directory must hold manifest.json (a regular file)")
     try:
@@ -125,9 +125,13 @@ def read_verified(directory: Path, required: Iterable[str] = ()) -> dict[str, by
     for name, digest in listed.items():
         path = directory / name
         if not path.is_file():
-            raise ManifestError(path, f"missing: listed in {manifest}")
+            raise ManifestError(
+                path, f"missing: listed in {manifest}; allowed: a policy directory with every file it lists"
+            )
         data = path.read_bytes()
         if sha256_bytes(data) != digest:
-            raise ManifestError(path, f"altered: its SHA-256 differs from the one {manifest} records")
+            raise ManifestError(
+                path, f"altered: its SHA-256 differs from the one {manifest} records; allowed: the file as written"
+            )
         out[name] = data
     return out

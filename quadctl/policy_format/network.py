@@ -138,7 +138,7 @@ def weights_from_bytes(data: bytes, layout: NetworkLayout, path: Path | str = WE
     try:
         weights = load(data)
     except (SafetensorError, ValueError, TypeError, OverflowError) as exc:
-        raise PolicyFormatError(path, f"not a safetensors file ({exc})") from exc
+        raise PolicyFormatError(path, f"not a safetensors file ({exc}); allowed: the weights as written") from exc
     check_weights(weights, layout, path)
     return weights
 

@@ -49,6 +49,20 @@ def _rate(text: str) -> tuple[str, float]:
         raise argparse.ArgumentTypeError(f"expected TOPIC=HZ (e.g. /tf=25); got {text!r}") from None
 
 
+#: DDS domain ids ROS 2 can use (its port mapping ends at 232).
+MAX_DOMAIN_ID = 232
+
+
+def _domain_id(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if not 0 <= value <= MAX_DOMAIN_ID:
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid; allowed: an integer in [0, {MAX_DOMAIN_ID}]")
+    return value
+
+
 def _env_domain_id() -> int:
     try:
         return int(os.environ.get("ROS_DOMAIN_ID", "") or 0)
@@ -87,7 +101,7 @@ def parser() -> ArgumentParser:
     dds = p.add_argument_group("DDS")
     dds.add_argument(
         "--domain-id",
-        type=nonnegative_int,
+        type=_domain_id,
         default=_env_domain_id(),
         help="DDS domain (default: $ROS_DOMAIN_ID or 0)",
     )

@@ -26,7 +26,7 @@ from quadctl.training.checkpoints import (
 )
 from quadctl.training.config import TrainConfig, load_config, preset_names
 from quadctl.training.loop import build_vec_env, train
-from quadctl.training.policies import LoadedPolicy, TrainedPolicy, load_policy, read_run_config
+from quadctl.training.policies import LoadedPolicy, TrainedPolicy, load_policy, read_run_config, require_policy_kind
 from quadctl.training.records import command_line, package_versions
 
 __all__ = [
@@ -45,6 +45,7 @@ __all__ = [
     "package_versions",
     "preset_names",
     "read_run_config",
+    "require_policy_kind",
     "save_checkpoint",
     "train",
     "verify_checkpoint",

@@ -288,7 +288,8 @@ class GaitTeacher:
         outside = [(p, v, a, b) for p, v, a, b in bounds if not a <= v <= b]
         if outside:
             raise ConfigError(
-                owner, f"{name}: {', '.join(p for p, *_ in outside)}", [v for _, v, *_ in outside],
+                owner, f"{name}: {', '.join(p for p, *_ in outside)}",
+                outside[0][1] if len(outside) == 1 else [v for _, v, *_ in outside],
                 "inside the gait ranges: " + ", ".join(f"{p} in [{a:g}, {b:g}]" for p, _, a, b in outside),
             )  # fmt: skip
         self.scales = np.array([scaling.delta_scales[p] for p in PARAM_NAMES])

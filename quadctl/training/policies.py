@@ -24,7 +24,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from quadctl.envs.config import EnvConfig
-from quadctl.errors import CheckpointError, ConfigFileError
+from quadctl.errors import CheckpointError, ConfigFileError, UsageError
 from quadctl.fileio import sha256_file
 from quadctl.policy_format import (
     NETWORK_FILE,
@@ -137,7 +137,11 @@ def read_run_config(directory: Path) -> TrainConfig:
         raise CheckpointError(directory, "no such run or policy directory; allowed: a directory a training run wrote")
     path = directory / CONFIG_FILE
     if not path.is_file():
-        raise CheckpointError(path, "missing: the training configuration is needed to rebuild the environment")
+        raise CheckpointError(
+            path,
+            "missing: the training configuration is needed to rebuild the environment; allowed: a directory "
+            "train_ppo.py or distill.py wrote (a run, or a policy exported from one), which holds it",
+        )
     try:
         data = read_yaml_file(path, "a YAML mapping of TrainConfig fields (the run's resolved configuration)")
     except ConfigFileError as exc:
@@ -246,6 +250,27 @@ def load_policy(
         raise UntrustedPickleError(model_path, f"refused without trust ({normalize.name} likewise): {PICKLE_RISK}")
     policy, data = _load_sb3(model_path, normalize, config_dir)
     return TrainedPolicy(policy, data.env, model_path.parent, data, "sb3-pickle")
+
+
+def require_policy_kind(
+    trained: TrainedPolicy, option: str, *, action: str, perceptive: bool | None = None
+) -> TrainedPolicy:
+    """``trained`` if its training environment has ``action`` (``"adaptive"`` or ``"residual"``)
+    and, where ``perceptive`` is given, a height scan exactly when it is True; else a
+    :class:`~quadctl.errors.UsageError` naming the option, the policy and what it should be, so
+    that a policy is never reported under another kind's row label.
+    """
+    env = trained.env
+    scan = env.height_scan is not None
+    if env.action == action and (perceptive is None or scan == perceptive):
+        return trained
+    wanted = f"action {action!r}" + (
+        "" if perceptive is None else (", a height scan" if perceptive else ", no height scan")
+    )
+    raise UsageError(
+        f"{option} {trained.directory}: a policy trained with action {env.action!r}, "
+        f"{'a' if scan else 'no'} height scan; allowed: a policy trained with {wanted}"
+    )
 
 
 def export_policy(
