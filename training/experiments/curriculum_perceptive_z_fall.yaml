@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): the curriculum_perceptive_z preset with a fall penalty five
+# Experiment (docs/suite.md): the curriculum_perceptive_z preset with a fall penalty five
 # times the suite reward's, reward_weights: {fall: -250000.0} (-50,000 in the "suite" set: 17 policy
 # steps of forward reward at the 1.5 m/s cap; now 83): does a dearer fall buy fewer falls on steps?
 #   python training/train_ppo.py --config training/experiments/curriculum_perceptive_z_fall.yaml --name curriculum_perceptive_z_fall_seed0

@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): the dearer-fall experiment (curriculum_perceptive_z_fall.yaml)
+# Experiment (docs/suite.md): the dearer-fall experiment (curriculum_perceptive_z_fall.yaml)
 # with foothold heights from the terrain map (footholds: the defaults of quadctl.footholds.Footholds):
 # the controller raises and lowers each foot target to the terrain under and ahead of the foot,
 # so the policy starts from a gait that climbs steps. Nothing else changes.

@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): the footholds experiment (curriculum_perceptive_z_fall_footholds.yaml)
+# Experiment (docs/suite.md): the footholds experiment (curriculum_perceptive_z_fall_footholds.yaml)
 # with the stairs drawn twice as often (curriculum weights 1, 1, 2, 2, 1), nothing else: the
 # footholds policy fell on stairs its curriculum rarely reached (stairs up level 2.2).
 #   python training/train_ppo.py --config training/experiments/curriculum_perceptive_z_fall_footholds_stairs.yaml --name curriculum_perceptive_z_fall_footholds_stairs_seed0

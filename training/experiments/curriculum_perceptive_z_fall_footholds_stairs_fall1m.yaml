@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): the stairs-weighted footholds experiment
+# Experiment (docs/suite.md): the stairs-weighted footholds experiment
 # (curriculum_perceptive_z_fall_footholds_stairs.yaml) with the fall penalty four times dearer,
 # reward_weights: {fall: -1000000.0} (333 policy steps of forward reward at the 1.5 m/s cap, where
 # -250,000 was 83), nothing else: that policy still fell on blocks and stairs down, crossing their

@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): the fall x4 experiment
+# Experiment (docs/suite.md): the fall x4 experiment
 # (curriculum_perceptive_z_fall_footholds_stairs_fall1m.yaml) with falls on smooth ground (bumps,
 # slopes) at the -250,000 of the recipes before it, reward_weights_by_kind, nothing else: its
 # falls are left on the edged kinds (blocks, stairs), while on slopes it walks slower than the

@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): the smooth-ground experiment
+# Experiment (docs/suite.md): the smooth-ground experiment
 # (curriculum_perceptive_z_fall_footholds_stairs_fall1m_smooth250k.yaml) with the lateral-speed
 # penalty at -1,000 per m/s (the suite set's -2 is 0.1 % of its forward term's 2,000), nothing else:
 # that policy side-stepped at about 0.2 m/s and left the 5 m-wide courses at their side in 197 of

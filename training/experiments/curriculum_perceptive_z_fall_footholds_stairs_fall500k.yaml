@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): the stairs-weighted footholds experiment
+# Experiment (docs/suite.md): the stairs-weighted footholds experiment
 # (curriculum_perceptive_z_fall_footholds_stairs.yaml) with the fall penalty twice as dear,
 # reward_weights: {fall: -500000.0} (167 policy steps of forward reward at the 1.5 m/s cap), nothing
 # else: between -250,000 (27 validation falls in 100, fast on stairs and slopes) and -1,000,000

@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): the dearer-fall experiment (curriculum_perceptive_z_fall.yaml)
+# Experiment (docs/suite.md): the dearer-fall experiment (curriculum_perceptive_z_fall.yaml)
 # with the stairs drawn twice as often as each other kind (curriculum weights 1, 1, 2, 2, 1: 4 of 7
 # episodes on stairs, legged_gym's terrain_proportions), nothing else: does more practice on the
 # steps lift the stairs curriculum past level 2?

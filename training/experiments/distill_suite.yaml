@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): one student distilled (DAgger) from the policy that is best on
+# Experiment (docs/suite.md): one student distilled (DAgger) from the policy that is best on
 # each terrain kind, picked per kind by the checkpoint rule (fewest falls, then distance) on
 # validation trials none of them was chosen on (terrain seeds 10060+, reset seeds 5060+); the
 # teachers below are what `teachers: {from: runs/validation_teachers.json}` picks from the record of

@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): distill_suite.yaml with fixed-gait teachers where they beat a
+# Experiment (docs/suite.md): distill_suite.yaml with fixed-gait teachers where they beat a
 # kind's teacher. The strongest baseline, the searched fixed gait with footholds
 # (gaits/search_footholds/<kind>_L<level>.yaml), teaches a (kind, level) instead of the kind's policy
 # where it is first by the checkpoint rule (fewest falls, then distance; a tie keeps the policy) on

@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): distill_suite_gaits.yaml with a wider student (512 x 512
+# Experiment (docs/suite.md): distill_suite_gaits.yaml with a wider student (512 x 512
 # instead of 256 x 256), everything else the same. The gait-taught students fit their mixture of
 # policy and gait labels worse than the policy-only students fit theirs (last fit loss 0.12-0.13
 # against 0.075) and walk about 2 m less on bumps; this asks whether capacity is what is missing.

@@ -1,4 +1,4 @@
-# Experiment (README, Terrain suite): distill_suite_gaits.yaml with one policy teacher, so that the
+# Experiment (docs/suite.md): distill_suite_gaits.yaml with one policy teacher, so that the
 # student's training fits in 90 minutes on this machine's 2 cores: the teacher's PPO run, the
 # search of the fixed gaits with footholds that teach beside it, and the distillation.
 # The teacher, by the rule written down before any trial of this student: the first by the
