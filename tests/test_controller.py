@@ -245,9 +245,12 @@ def test_bad_command_ranges_raise_config_error(kwargs, field):
         ({"max_yaw_acceleration": -1.0}, "max_yaw_acceleration"),
     ],
 )
-def test_bad_command_config_raises_config_error(robot, kwargs, field):
+def test_bad_command_config_raises_config_error(kwargs, field):
     with pytest.raises(ConfigError, match=field):
         CommandConfig(**kwargs)
+
+
+def test_a_command_config_that_is_not_one_is_refused(robot):
     with pytest.raises(ConfigError, match="command_config"):
         BaselineController(robot, command_config={"raibert_gain": 0.03})
 
