@@ -85,6 +85,18 @@ def test_trials_report_leaving_the_terrain_completing_the_course_and_energy():
     assert 2.0 < t.left_terrain_distance < 3.0 and t.on_terrain_distance == t.left_terrain_distance
     assert t.completed is True  # and it crossed the finish line at 1.5 m
     assert t.energy > 0 and 0.5 < t.cost_of_transport < 20.0
+    # A narrow course (0.5 m wide) and random starts: the finish line counts when crossed on the
+    # course, not beside it after the trunk left the terrain at a side.
+    narrow = dict(course, half_width=0.25)
+    side = make_env(
+        EnvConfig(terrain=TerrainConfig(x_max=8.0, finish=3.0, **narrow), episode_seconds=18.0, randomize=True)
+    )
+    early = run_trial(side, zero_policy(side), seconds=17.0, seed=0, terrain_seed=7)
+    assert early.left_terrain and early.left_terrain_distance < 1.0 and early.distance > 4.0 and not early.fell
+    assert early.completed is False  # it passed x = 3 m beside the course
+    late = run_trial(side, zero_policy(side), seconds=17.0, seed=5, terrain_seed=7)
+    assert late.left_terrain and late.left_terrain_distance > 4.0 and not late.fell
+    assert late.completed is True  # it crossed x = 3 m on the course and left later
     long = make_env(EnvConfig(terrain=TerrainConfig(x_max=30.0, finish=25.0, **course), episode_seconds=18.0))
     stays = run_trial(long, zero_policy(long), seconds=17.0, seed=0, terrain_seed=7)
     assert not stays.left_terrain and stays.left_terrain_time is None and stays.completed is False
@@ -277,3 +289,17 @@ def test_a_policy_of_another_kind_than_its_row_is_refused_before_any_trial(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and re.search(message, err[0]), err
     assert not out.exists()
+
+
+def test_froude_numbers_use_the_robots_hip_height_whatever_the_gait():
+    """Every row's Froude number divides by the robot's nominal hip height (0.17 m), not by the
+    body height its gait walks at, so that rows of gaits that crouch compare with the rest."""
+    from quadctl.envs.config import EnvConfig
+    from quadctl.evaluation import evaluate_row, trial_specs
+    from quadctl.gait import GaitParams
+
+    low = EnvConfig(gait=GaitParams(body_height=0.13)).for_trials(1.0, world="flat")
+    assert low.hip_height == 0.17
+    row, trials = evaluate_row(low, None, trial_specs(None, 1, 0), 1.0, "low gait", "flat")
+    v = trials[0].speed
+    assert v > 0.05 and row.froude == pytest.approx(v * v / (GRAVITY * 0.17), rel=1e-12)

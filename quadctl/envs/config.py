@@ -425,10 +425,9 @@ class EnvConfig:
 
     @property
     def hip_height(self) -> float:
-        """The nominal body height of the gait [m] (the Froude number's length): the gait's, or
-        the robot's nominal hip height."""
-        if self.gait is not None:
-            return self.gait.body_height
+        """The robot's nominal hip height [m], the Froude number's length: the same for every
+        gait, so that Froude numbers compare across rows (a gait that walks lower has the same
+        legs)."""
         return robot_hip_height(self.robot)
 
     # ------------------------------------------------------------------ variants
