@@ -162,13 +162,14 @@ def run_trial(
         r = sim.read()
         x_now, y_now = float(r.body_pos[0]), float(r.body_pos[1])
         along = float((r.body_pos[:2] - p0) @ heading)
-        # The finish counts when the trunk crosses it on the course: a trial that left the terrain
-        # first (and walks on beside it) has not completed the course.
-        if finish is not None and x_now >= finish and left_time is None and hf.contains(x_now, y_now):
-            crossed = True
-        if hf is not None and left_time is None and not hf.contains(x_now, y_now):
-            left_time = sim.time - t0
-            left_distance = along
+        if hf is not None and left_time is None:
+            if not hf.contains(x_now, y_now):
+                left_time = sim.time - t0
+                left_distance = along
+            elif finish is not None and x_now >= finish:
+                # The finish counts when the trunk crosses it on the course: a trial that left
+                # the terrain first (and walks on beside it) has not completed the course.
+                crossed = True
         rpy = quat_to_rpy(r.body_quat)
         max_tilt = max(max_tilt, float(np.degrees(np.abs(rpy[:2]).max())))
         max_dq = max(max_dq, float(np.abs(r.dq).max()))
