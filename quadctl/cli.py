@@ -169,6 +169,11 @@ positive_float = _typed("positive_float", _float, lambda v: v > 0, "a finite num
 nonnegative_float = _typed("nonnegative_float", _float, lambda v: v >= 0, "a finite number >= 0")
 
 
+def int_in(low: int, high: int) -> Callable[[str], int]:
+    """An argument type: an integer in [low, high]."""
+    return _typed(f"int_in_{low}_{high}", int, lambda v: low <= v <= high, f"an integer in [{low}, {high}]")
+
+
 #: A name that becomes one file or directory name (a run's, a gait's): letters, digits and
 #: ``_ - .``, not starting with ``.`` or ``-`` (so never a path, ``..`` or an option).
 plain_name = _typed(

@@ -33,7 +33,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from quadctl.cli import ArgumentParser, nonnegative_float, nonnegative_int, positive_float, run_cli
+from quadctl.cli import ArgumentParser, int_in, nonnegative_float, nonnegative_int, positive_float, run_cli
 from quadctl.terrain import DEFAULT_LEVEL, LEVEL_RANGE
 
 PROG = "python -m quadctl.ros2"
@@ -51,16 +51,6 @@ def _rate(text: str) -> tuple[str, float]:
 
 #: DDS domain ids ROS 2 can use (its port mapping ends at 232).
 MAX_DOMAIN_ID = 232
-
-
-def _domain_id(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if not 0 <= value <= MAX_DOMAIN_ID:
-        raise argparse.ArgumentTypeError(f"{text!r} is invalid; allowed: an integer in [0, {MAX_DOMAIN_ID}]")
-    return value
 
 
 def _env_domain_id() -> int:
@@ -101,7 +91,7 @@ def parser() -> ArgumentParser:
     dds = p.add_argument_group("DDS")
     dds.add_argument(
         "--domain-id",
-        type=_domain_id,
+        type=int_in(0, MAX_DOMAIN_ID),
         default=_env_domain_id(),
         help="DDS domain (default: $ROS_DOMAIN_ID or 0)",
     )
