@@ -58,7 +58,8 @@ class TrialResult:
             None: what the trial walked on its terrain.
         completed: crossed the course's finish line on the course (not after leaving the terrain)
             in a trial without a fall (None without a finish line).
-        energy: mechanical energy of the servos over the trial [J].
+        energy: mechanical energy of the servos over the trial [J]: ``sum_j |tau_j * qdot_j|``
+            over every physics step times its duration (:attr:`quadctl.sim.Simulation.work_abs`).
         cost_of_transport: energy / (m g distance), NaN when the distance is not positive.
     """
 
@@ -154,35 +155,42 @@ def run_trial(
     left_time: float | None = None
     left_distance: float | None = None
     crossed = False
-    energy = 0.0
     steps = round(seconds / env.dt_policy)
-    for _ in range(steps):
-        obs, _, terminated, truncated, info = env.step(policy(obs))
-        energy += sim.joint_power() * env.dt_policy
-        r = sim.read()
-        x_now, y_now = float(r.body_pos[0]), float(r.body_pos[1])
-        along = float((r.body_pos[:2] - p0) @ heading)
-        if hf is not None and left_time is None:
-            if not hf.contains(x_now, y_now):
-                left_time = sim.time - t0
-                left_distance = along
-            elif finish is not None and x_now >= finish:
-                # The finish counts when the trunk crosses it on the course: a trial that left
-                # the terrain first (and walks on beside it) has not completed the course.
-                crossed = True
-        rpy = quat_to_rpy(r.body_quat)
-        max_tilt = max(max_tilt, float(np.degrees(np.abs(rpy[:2]).max())))
-        max_dq = max(max_dq, float(np.abs(r.dq).max()))
-        ts.append(sim.time - t0)
-        xs.append(along)
-        if on_step is not None:
-            on_step(env)
-        low = r.body_pos[2] - sim.terrain_height(r.body_pos[0], r.body_pos[1]) < FALL_HEIGHT * env.robot.scale.height
-        if terminated or info.get("diverged") or low:
-            fell = True
-            break
-        if truncated:
-            break
+    fall_height = FALL_HEIGHT * env.robot.scale.height
+    # The servos' work over every physics step of the trial (Simulation.work_abs); the
+    # physics steps bit for bit as without the meter.
+    metered, sim.meter_work = sim.meter_work, True
+    work_start = sim.work_abs
+    try:
+        for _ in range(steps):
+            obs, _, terminated, truncated, info = env.step(policy(obs))
+            r = sim.read()
+            x_now, y_now = float(r.body_pos[0]), float(r.body_pos[1])
+            along = float((r.body_pos[:2] - p0) @ heading)
+            if hf is not None and left_time is None:
+                if not hf.contains(x_now, y_now):
+                    left_time = sim.time - t0
+                    left_distance = along
+                elif finish is not None and x_now >= finish:
+                    # The finish counts when the trunk crosses it on the course: a trial that left
+                    # the terrain first (and walks on beside it) has not completed the course.
+                    crossed = True
+            rpy = quat_to_rpy(r.body_quat)
+            max_tilt = max(max_tilt, float(np.degrees(np.abs(rpy[:2]).max())))
+            max_dq = max(max_dq, float(np.abs(r.dq).max()))
+            ts.append(sim.time - t0)
+            xs.append(along)
+            if on_step is not None:
+                on_step(env)
+            low = r.body_pos[2] - sim.terrain_height(r.body_pos[0], r.body_pos[1]) < fall_height
+            if terminated or info.get("diverged") or low:
+                fell = True
+                break
+            if truncated:
+                break
+    finally:
+        sim.meter_work = metered
+    energy = sim.work_abs - work_start
     d = sim.read().body_pos[:2] - p0
     duration = sim.time - t0
     distance = float(d @ heading)

@@ -126,6 +126,10 @@ class Simulation:
             change. The model's flag is set and restored within the call, so a model shared by
             simulations stepped in several threads at once needs False (quadctl builds one
             model per simulation). A public attribute.
+        meter_work: accumulate the servos' mechanical work over every physics step into
+            :attr:`work_abs` and :attr:`work_positive` (see :meth:`step`); the physics steps one
+            at a time then, bit for bit as without it, at a few microseconds each. A public
+            attribute: the trial loop of :mod:`quadctl.evaluation` switches it on for a trial.
     """
 
     def __init__(
@@ -136,6 +140,7 @@ class Simulation:
         substeps_per_control: int = 5,
         reuse_forward: bool = True,
         skip_inner_sensors: bool = True,
+        meter_work: bool = False,
     ) -> None:
         if not (isinstance(substeps_per_control, int) and substeps_per_control >= 1):
             raise ConfigError("Simulation", "substeps_per_control", substeps_per_control, "integer >= 1")
@@ -148,6 +153,12 @@ class Simulation:
         self.skip_inner_sensors = bool(skip_inner_sensors) and sensors_are_stateless(model)
         #: Physics steps that reused a read's forward pass (since construction).
         self.forward_reuses = 0
+        self.meter_work = bool(meter_work)
+        #: With :attr:`meter_work`: the sum over physics steps of ``sum_j |tau_j * qdot_j| * dt``
+        #: (what the servos deliver or absorb) and of ``sum_j max(tau_j * qdot_j, 0) * dt`` (what
+        #: they deliver) [J], since construction; callers take differences.
+        self.work_abs = 0.0
+        self.work_positive = 0.0
         names = robot.mj
         self._trunk = self._id(mujoco.mjtObj.mjOBJ_BODY, names.trunk_body)
         self._root_qadr = int(model.jnt_qposadr[model.body_jntadr[self._trunk]])
@@ -181,6 +192,7 @@ class Simulation:
         # as much as the operation it serves (a step runs these a few times per controller tick).
         self._opt = model.opt
         self._qpos, self._qvel, self._sensordata = self.data.qpos, self.data.qvel, self.data.sensordata
+        self._actuator_force = self.data.actuator_force
         self._foot_sites = [self._id(mujoco.mjtObj.mjOBJ_SITE, f) for f in names.foot_sites]
         self.diverged_reason: str | None = None
         self._stale = True
@@ -263,6 +275,12 @@ class Simulation:
     def step(self, nstep: int | None = None) -> None:
         """Run ``nstep`` physics steps (default: one controller period).
 
+        With :attr:`meter_work`, after each physics step its servo power ``tau_j * qdot_j`` (the
+        actuator forces the step applied, the joint velocities it integrated the positions with:
+        the work of the discrete step) is added to :attr:`work_abs` and :attr:`work_positive`.
+        Sampling the power once per controller tick instead misses the servos' torque peaks after
+        each new target (on the suite's courses it read 7-53 % less, depending on the gait).
+
         Raises:
             SimulationDivergedError: on a MuJoCo BADQACC/BADQVEL/BADQPOS warning, a BADCTRL
                 warning (a non-finite joint target: MuJoCo would zero every control), or a
@@ -279,6 +297,7 @@ class Simulation:
         flags = opt.disableflags
         if inner > 0:
             opt.disableflags = flags | _SENSOR_BIT
+        meter = self._meter if self.meter_work else None
         try:
             if n >= 1 and self.reuse_forward and self._state_at_forward is not None:
                 if qpos.tobytes() + qvel.tobytes() == self._state_at_forward:
@@ -289,14 +308,26 @@ class Simulation:
                     self.forward_reuses += 1
                     n -= 1
                     inner -= 1
+                    if meter is not None:
+                        meter()
                 self._state_at_forward = None
             if inner > 0:
-                mujoco.mj_step(m, d, nstep=inner)
+                if meter is None:
+                    mujoco.mj_step(m, d, nstep=inner)
+                else:
+                    for _ in range(inner):
+                        mujoco.mj_step(m, d)
+                        meter()
                 n -= inner
         finally:
             opt.disableflags = flags
         if n > 0:
-            mujoco.mj_step(m, d, nstep=n)
+            if meter is None:
+                mujoco.mj_step(m, d, nstep=n)
+            else:
+                for _ in range(n):
+                    mujoco.mj_step(m, d)
+                    meter()
         self._stale = True
         counts = self._warning_number.tolist()
         if any(counts[i] for i in _DIVERGENCE_INDEX):
@@ -308,6 +339,13 @@ class Simulation:
             self.diverged_reason = "non-finite qpos or qvel"
         if self.diverged_reason is not None:
             raise SimulationDivergedError(self.diverged_reason, self.time)
+
+    def _meter(self) -> None:
+        """Add the physics step just taken to the work counters (see :meth:`step`)."""
+        p = self._actuator_force[self._act] * self._qvel[self._vadr]
+        dt = self._opt.timestep
+        self.work_abs += float(np.abs(p).sum()) * dt
+        self.work_positive += float(np.maximum(p, 0.0).sum()) * dt
 
     def read(self) -> SensorReading:
         """Read every robot sensor at the current state.
@@ -354,12 +392,6 @@ class Simulation:
     def body_rpy(self) -> np.ndarray:
         """(3,) trunk roll, pitch, yaw [rad], from the free joint's current orientation."""
         return quat_to_rpy(self.data.qpos[self._root_qadr + 3 : self._root_qadr + 7])
-
-    def joint_power(self) -> float:
-        """Mechanical power of the 12 servos now, sum of |torque * joint speed| [W] (what the
-        motors deliver or absorb; the cost of transport's numerator)."""
-        d = self.data
-        return float(np.abs(d.actuator_force[self._act] * d.qvel[self._vadr]).sum())
 
     def feet_xy(self) -> np.ndarray:
         """(4, 2) the feet's horizontal world positions [m], as the foot-position sensors last

@@ -85,6 +85,10 @@ def test_trials_report_leaving_the_terrain_completing_the_course_and_energy():
     assert 2.0 < t.left_terrain_distance < 3.0 and t.on_terrain_distance == t.left_terrain_distance
     assert t.completed is True  # and it crossed the finish line at 1.5 m
     assert t.energy > 0 and 0.5 < t.cost_of_transport < 20.0
+    # The energy is the servos' work over every physics step of the trial (the simulation's meter,
+    # on for the trial only), not a sample of the power once per policy step.
+    assert t.energy == short.sim.work_abs and not short.sim.meter_work
+    assert t.cost_of_transport == t.energy / (short.robot.total_mass * GRAVITY * t.distance)
     # A narrow course (0.5 m wide) and random starts: the finish line counts when crossed on the
     # course, not beside it after the trunk left the terrain at a side.
     narrow = dict(course, half_width=0.25)

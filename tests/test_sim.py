@@ -195,6 +195,51 @@ def test_skipping_the_inner_steps_sensors_changes_no_bit(robot, reuse_forward):
     assert world.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_SENSOR == 0  # restored
 
 
+def _metered_walk(robot, world, meter_work, reuse_forward):
+    """The simulation, the state after every step and the controls of a noisy trot on rough
+    ground (substep counts 10, 1 and 2 in turn)."""
+    sim, c, q0 = _standing_sim(robot, world)
+    sim.reuse_forward = reuse_forward
+    sim.meter_work = meter_work
+    sim.reset(q0)
+    c.reset(q0)
+    rng = np.random.default_rng(5)
+    states, controls = [], []
+    for i in range(120):
+        r = sim.read()
+        sim.set_joint_targets(c.step(sim.dt_control, quat_to_rpy(r.body_quat)).q_target + rng.normal(0, 0.05, 12))
+        controls.append(sim.data.ctrl.copy())
+        sim.step((None, 1, 2)[i % 3])
+        states.append(np.concatenate([sim.data.qpos, sim.data.qvel, sim.data.sensordata]))
+    return sim, np.array(states), controls
+
+
+@pytest.mark.parametrize("reuse_forward", [True, False])
+def test_the_work_meter_changes_no_bit_and_counts_every_physics_step(robot, reuse_forward):
+    world = load_world(paths.WORLD_TRAIN_PATH)
+    plain, plain_states, _ = _metered_walk(robot, world, False, reuse_forward)
+    sim, states, controls = _metered_walk(robot, world, True, reuse_forward)
+    np.testing.assert_array_equal(states, plain_states)
+    assert plain.work_abs == plain.work_positive == 0.0  # off: nothing counted
+    # The same controls replayed with plain mj_step, one physics step at a time: the work of a step
+    # is its actuator forces times the joint velocities it integrated the positions with.
+    replay, _, q0 = _standing_sim(robot, world)
+    replay.reset(q0)
+    m, d = world.model, replay.data
+    act, dof, dt = sim._act, sim._vadr, m.opt.timestep
+    work_abs = work_positive = 0.0
+    for i, ctrl in enumerate(controls):
+        d.ctrl[:] = ctrl
+        for _ in range((10, 1, 2)[i % 3]):
+            mujoco.mj_step(m, d)
+            p = d.actuator_force[act] * d.qvel[dof]
+            work_abs += float(np.abs(p).sum()) * dt
+            work_positive += float(np.maximum(p, 0.0).sum()) * dt
+    np.testing.assert_array_equal(d.qpos, sim.data.qpos)
+    assert (sim.work_abs, sim.work_positive) == (work_abs, work_positive)
+    assert work_abs > 1.0 and 0.3 * work_abs < work_positive < work_abs
+
+
 def test_finished_raw_rows_are_the_readings(robot):
     """read_raw + finish_packed (the batched environment's way) gives read()'s values to the bit."""
     world = load_world(paths.WORLD_TRAIN_PATH)
