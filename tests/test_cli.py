@@ -109,6 +109,11 @@ def _probes(tmp_path, finished_run):
             "written); resuming it would retrain and overwrite it. Allowed: extend its budget",
         ),
         ("training/train_ppo.py", ["--resume", str(finished_run), "--seed", "3"], "--seed cannot change it"),
+        (
+            "training/train_ppo.py",
+            ["--resume", str(finished_run), "--config", "quick", "--runs-dir", "elsewhere"],
+            "--config, --runs-dir cannot change it",
+        ),
         ("examples/walk_baseline.py", ["--gait", str(tmp_path)], f"{tmp_path}: is a directory, not a file"),
         ("examples/walk_baseline.py", ["--gait", str(binary)], f"{binary}: not UTF-8 text (byte 128 is 0x80)"),
         ("examples/walk_baseline.py", ["--gait", str(null)], f"{null}: 'gait' is null; allowed: 'gait': a mapping"),

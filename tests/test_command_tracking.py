@@ -131,6 +131,10 @@ def test_select_checkpoint_ranks_a_command_run_by_tracking(tmp_path):
         _script("select_checkpoint").main.__wrapped__([str(run_dir), "--trials", "2", "--seconds", "1.2", "--reuse"])
     (run_dir / "selection.json").write_text(json.dumps(record))
     assert _script("select_checkpoint").main([str(run_dir), "--trials", "2", "--seconds", "1.2", "--reuse"]) == 0
+    # A checkpoint the record does not hold (a run extended since) walks the same trials.
+    (run_dir / "selection.json").write_text(json.dumps({**record, "rows": record["rows"][:1]}))
+    assert _script("select_checkpoint").main([str(run_dir), "--trials", "2", "--seconds", "1.2", "--reuse"]) == 0
+    assert json.loads((run_dir / "selection.json").read_text())["rows"] == record["rows"]
     with pytest.raises(UsageError, match="--confirm applies to the distance rule"):
         _script("select_checkpoint").main.__wrapped__([str(run_dir), "--trials", "2", "--confirm", "2"])
     for row in record["rows"]:

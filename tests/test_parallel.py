@@ -15,7 +15,7 @@ import yaml
 from conftest import REPO_ROOT
 
 from quadctl.envs import EnvConfig, TerrainConfig
-from quadctl.errors import ConfigError
+from quadctl.errors import CheckpointError, ConfigError
 from quadctl.evaluation import evaluate_row, trial_specs
 from quadctl.parallel import LocalExecutor, ProcessExecutor, make_executor, pack_directory, unpack_directory
 from quadctl.training import TrainConfig
@@ -67,6 +67,19 @@ def test_seeds_train_as_separate_runs_locally(tmp_path):
         config = TrainConfig.from_dict(yaml.safe_load((run / "config.yaml").read_text()))
         assert config.seed == seed and (run / "final_model.zip").is_file()
         assert (run / "command.txt").read_text().strip() == "python test"
+    # Again under the same name: refused before any seed trains, on either path (a Ray task's run
+    # would come back packed and be unpacked over the one there).
+    model = (runs[0] / "final_model.zip").read_bytes()
+
+    class Elsewhere:  # an executor that is not this process's (Ray's path), running in it
+        def map(self, fn, items, cpus_per_job=1):
+            return [fn(item) for item in items]
+
+    for executor in (LocalExecutor(), Elsewhere()):
+        with pytest.raises(CheckpointError, match=r"tiny-seed3.*tiny-seed4.*allowed: another --name"):
+            train_seeds(TrainConfig(**TINY), [3, 4], tmp_path, "tiny", "python again", executor)
+    assert (runs[0] / "final_model.zip").read_bytes() == model
+    assert (runs[0] / "command.txt").read_text().strip() == "python test"
 
 
 def test_row_jobs_give_the_rows_of_a_direct_evaluation():

@@ -80,6 +80,40 @@ def test_tiny_training_run_writes_a_complete_run_directory(tiny_run):
     assert meta["step"] == 2048
 
 
+@pytest.mark.parametrize("vec_env", ["dummy", "batched"])
+def test_training_seeds_share_no_members_episodes(vec_env, tmp_path):
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from quadctl.training.loop import build_vec_env, new_model
+
+    starts = []
+    for seed in (0, 1, 2):
+        config = TrainConfig(**{**TINY, "n_envs": 3, "seed": seed, "vec_env": vec_env})
+        venv = VecNormalize(build_vec_env(config), gamma=config.gamma)
+        new_model(config, venv, tmp_path / str(seed))
+        venv.reset()
+        starts.append([row.tobytes() for row in venv.get_original_obs()])
+        venv.close()
+    # Every member of every seed starts its first episode from a state of its own: no member of
+    # seed s + 1 replays a member of seed s (SB3's seed + i would, shifted by one member).
+    flat = [row for rows in starts for row in rows]
+    assert len(set(flat)) == len(flat) == 9
+
+
+def test_the_curves_validation_at_a_step_is_the_checkpoint_of_that_step(tiny_run):
+    from quadctl.training.callbacks import validation_row
+
+    run_dir, config, _ = tiny_run
+    curve = json.loads((run_dir / "timing.json").read_text())["curve"]
+    evaluated = [row for row in curve if np.isfinite(row["eval_distance_mean"])]
+    assert [row["step"] for row in evaluated] == [1024, 2048]
+    for row in evaluated:
+        checkpoint = load_policy(run_dir / "checkpoints" / f"step_{row['step']:010d}")
+        distance, speed, falls = validation_row(config, checkpoint.policy)
+        assert row["eval_distance_mean"] == pytest.approx(distance, rel=1e-6, abs=1e-9)
+        assert (row["eval_speed_mean"], row["eval_falls"]) == (pytest.approx(speed, rel=1e-6, abs=1e-9), falls)
+
+
 def test_resume_continues_the_step_count_and_keeps_normalisation(tiny_run, tmp_path):
     import shutil
 

@@ -35,7 +35,8 @@ chosen checkpoint's pickle-free policy to ``DIR/policy/`` and, for SB3 users, co
 to ``DIR/final_model.zip`` and ``DIR/vec_normalize.pkl``, with ``DIR/selection.json`` and the run's
 records beside them; the exported ``command.txt`` holds the training command and then this one.
 ``--reuse`` takes the rows of an existing ``RUN/selection.json`` (same seeds and trial length and,
-for a command run or ``--corner``, the same rule) instead of evaluating again.
+for a command run or ``--corner``, the same rule) instead of evaluating those checkpoints again;
+checkpoints the record does not hold (a run resumed or extended since) are evaluated.
 
 ``--confirm K`` (the distance rule, or ``--corner``'s): the best of many checkpoints on one set of
 trials is partly the luckiest one, since falls in 20 trials are few and noisy. So the K best by the
@@ -300,7 +301,9 @@ def main(argv: list[str] | None = None) -> int:
         rows = [r for r in record["rows"] if r["step"] >= args.min_step]
         for r in rows:
             verify_checkpoint(args.run_dir / "checkpoints" / r["checkpoint"])
-        ckpts = []
+        # Checkpoints written since the record (a resumed or extended run) walk the same trials.
+        known = {r["checkpoint"] for r in record["rows"]}
+        ckpts = [c for c in ckpts if c.name not in known]
     else:
         rows = []
     steps = {c: int(verify_checkpoint(c)["step"]) for c in ckpts}

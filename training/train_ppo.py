@@ -40,10 +40,10 @@ from quadctl.training.records import process_started_at
 
 def parse_args(argv: list[str] | None = None):
     p = ArgumentParser(description=__doc__)
-    p.add_argument("--config", default="adaptive", help=f"preset ({', '.join(preset_names())}) or a YAML path")
+    p.add_argument("--config", help=f"preset ({', '.join(preset_names())}) or a YAML path (default: adaptive)")
     p.add_argument("--env", choices=sorted(ACTION_MODES), help="override the environment's action mode")
     p.add_argument("--name", type=plain_name, help="run name (default: <config>-<action>-<time>)")
-    p.add_argument("--runs-dir", default="runs", type=Path, help="parent directory of the run (default: runs)")
+    p.add_argument("--runs-dir", type=Path, help="parent directory of the run (default: runs)")
     p.add_argument("--steps", type=positive_int, help="override total_timesteps (with --resume: of an unfinished run)")
     p.add_argument("--seed", type=int, help="override the seed")
     p.add_argument("--n-envs", type=positive_int, help="override n_envs")
@@ -72,10 +72,13 @@ def parse_args(argv: list[str] | None = None):
     if args.extend is not None and args.steps is not None:
         p.error("--extend and --steps exclude each other (--extend adds to the budget, --steps sets it)")
     if args.resume is not None:
-        overrides = ("env", "seed", "n_envs", "vec_env", "observation", "name")
+        overrides = ("config", "env", "seed", "n_envs", "vec_env", "observation", "name", "runs_dir")
         given = [f"--{k.replace('_', '-')}" for k in overrides if getattr(args, k) is not None]
         if given:
             p.error(f"--resume takes the run's stored configuration; {', '.join(given)} cannot change it")
+    else:
+        args.config = "adaptive" if args.config is None else args.config
+        args.runs_dir = Path("runs") if args.runs_dir is None else args.runs_dir
     return args
 
 

@@ -95,11 +95,13 @@ class TorchThreads(BaseCallback):
 
 
 class RunCallback(BaseCallback):
-    """At the end of every rollout: a learning-curve row, under a curriculum each kind's mean level
-    (logged as ``curriculum/<kind>_level``), and, every ``eval_every`` steps, a validation
-    evaluation (logged as ``eval/*``). At the start of the first rollout after every
-    ``checkpoint_every`` steps (so after the PPO update of the data collected so far): a checkpoint
-    holding the curve and the timing, with both also written beside it.
+    """At the end of every rollout: a learning-curve row, and under a curriculum each kind's mean
+    level (logged as ``curriculum/<kind>_level``). Every ``eval_every`` steps, once the PPO update
+    of that rollout's data is done (at the next rollout's start, or the end of training), a
+    validation evaluation into that row (logged as ``eval/*`` with the next log dump, on one torch
+    thread): the weights and normalisation a checkpoint of that step holds. At the start of the
+    first rollout after every ``checkpoint_every`` steps (so after the update of the data collected
+    so far): a checkpoint holding the curve and the timing, with both also written beside it.
 
     Args:
         config: the run's configuration.
@@ -116,6 +118,7 @@ class RunCallback(BaseCallback):
         self.session = session
         self.next_ckpt = 0
         self.next_eval = 0
+        self._eval_due = False  # the last curve row awaits its validation evaluation
 
     def _on_training_start(self) -> None:
         n = self.model.num_timesteps
@@ -148,10 +151,7 @@ class RunCallback(BaseCallback):
             ep_length_s_mean=float(np.mean([e["l"] for e in infos])) * c.env.policy_dt if infos else float("nan"),
         )
         if n >= self.next_eval:
-            row.eval_distance_mean, row.eval_speed_mean, row.eval_falls = validation_row(c, self._policy())
-            self.logger.record("eval/distance_mean", row.eval_distance_mean)
-            self.logger.record("eval/speed_mean", row.eval_speed_mean)
-            self.logger.record("eval/falls", row.eval_falls)
+            self._eval_due = True
             self.next_eval += c.eval_every
         cur = c.env.terrain.curriculum
         if cur is not None:  # where the robots are: each kind's mean level over the environments
@@ -159,7 +159,31 @@ class RunCallback(BaseCallback):
                 self.logger.record(f"curriculum/{kind}_level", level)
         state.curve.append(asdict(row))
 
+    def _evaluate(self) -> None:
+        """The validation evaluation of the last curve row, with the weights updated on its data."""
+        import torch
+
+        self._eval_due = False
+        row = self.state.curve[-1]
+        threads = torch.get_num_threads()
+        torch.set_num_threads(1)  # as every evaluation script's
+        try:
+            row["eval_distance_mean"], row["eval_speed_mean"], row["eval_falls"] = validation_row(
+                self.config, self._policy()
+            )
+        finally:
+            torch.set_num_threads(threads)
+        self.logger.record("eval/distance_mean", row["eval_distance_mean"])
+        self.logger.record("eval/speed_mean", row["eval_speed_mean"])
+        self.logger.record("eval/falls", row["eval_falls"])
+
+    def _on_training_end(self) -> None:
+        if self._eval_due:
+            self._evaluate()
+
     def _on_rollout_start(self) -> None:
+        if self._eval_due:
+            self._evaluate()
         n = self.model.num_timesteps
         if n >= self.next_ckpt:
             self.checkpoint()

@@ -21,14 +21,14 @@ import numpy as np
 
 from quadctl.envs.config import EnvConfig
 from quadctl.envs.randomization import Randomization
-from quadctl.errors import ConfigError
+from quadctl.errors import CheckpointError, ConfigError
 from quadctl.evaluation import RowSummary, TrialResult, TrialSpec, evaluate_row, trial_specs
 from quadctl.parallel import Executor, LocalExecutor, pack_directory, unpack_directory, write_files
 from quadctl.policy_format import MANIFEST_FILE, POLICY_DIR, PolicyData, read_verified
 from quadctl.policy_format.actor import load_torch_policy
 from quadctl.policy_format.manifest import manifest_bytes
 from quadctl.training.config import TrainConfig
-from quadctl.training.loop import train
+from quadctl.training.loop import holds_run, train
 
 
 class SeedJob(NamedTuple):
@@ -57,6 +57,13 @@ def train_seeds(
     """
     runs_dir = Path(runs_dir)
     names = [f"{name}-seed{s}" for s in seeds]
+    # Before any seed trains: a Ray task's run comes back packed and would be unpacked over a run
+    # already there (its checkpoints mixed with the new run's), and a local run would stop at it.
+    taken = [str(runs_dir / n) for n in names if holds_run(runs_dir / n)]
+    if taken:
+        raise CheckpointError(
+            runs_dir, f"already holds the training runs {taken}; allowed: another --name, or resume each run"
+        )
     configs = [config.with_overrides(seed=s) for s in seeds]
     if isinstance(executor, LocalExecutor):
         for c, n in zip(configs, names, strict=True):

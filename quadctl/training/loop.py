@@ -113,7 +113,7 @@ def new_model(config: TrainConfig, venv: Any, run_dir: Path, verbose: int = 0) -
     """A fresh PPO model on ``venv`` (VecNormalize-wrapped) with the configuration's settings."""
     from stable_baselines3 import PPO
 
-    return PPO(
+    model = PPO(
         "MlpPolicy",
         venv,
         learning_rate=config.learning_rate,
@@ -130,6 +130,10 @@ def new_model(config: TrainConfig, venv: Any, run_dir: Path, verbose: int = 0) -
         device="cpu",
         verbose=verbose,
     )
+    # Member i's first episode from seed * n_envs + i (SB3 seeds it seed + i, which would give seed
+    # s + 1 the episode streams of seed s's members 1 .. N-1): the seeds of a spread are independent.
+    venv.seed(config.seed * config.n_envs)
+    return model
 
 
 def read_timing(run_dir: Path) -> dict | None:

@@ -94,7 +94,8 @@ class CurveRow:
         episodes: training episodes in the averaging window (SB3's last 100).
         ep_reward_mean: their mean reward. ep_length_s_mean: their mean length [s simulated].
         eval_distance_mean, eval_speed_mean, eval_falls: the validation evaluation at this row
-            (NaN when none ran) [m], [m/s], [count].
+            (NaN when none ran) [m], [m/s], [count], of the weights updated on this row's rollout
+            (what a checkpoint of this step holds).
     """
 
     step: int
