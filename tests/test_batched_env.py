@@ -89,8 +89,16 @@ def test_members_step_bitwise_as_single_environments(action, param_action, n_thr
     batched.close()
 
 
-def test_a_diverged_member_terminates_alone_and_resets():
-    batched, single = _pair(CONFIG, 3, 2)
+# With observation noise too: a member whose physics diverged draws no noise, as the single
+# environment, so its auto-reset (start pose, randomisation) draws what the single one draws.
+@pytest.mark.parametrize("noisy", [False, True], ids=["reference", "proprio-obs-noise"])
+def test_a_diverged_member_terminates_alone_and_resets(noisy):
+    from quadctl.envs.randomization import Randomization
+
+    config = CONFIG
+    if noisy:
+        config = CONFIG.replace(observation="proprio", randomization=Randomization(friction=(0.5, 1.2), obs_noise=1.0))
+    batched, single = _pair(config, 3, 2)
     batched.reset(), single.reset()
     batched.sims[1].data.qvel[:] = 1e12
     single.envs[1].unwrapped.sim.data.qvel[:] = 1e12
@@ -105,6 +113,55 @@ def test_a_diverged_member_terminates_alone_and_resets():
         ob, rb, *_ = batched.step(actions)
         os_, rs, *_ = single.step(actions)
     np.testing.assert_array_equal(ob, os_)
+    if noisy:
+        assert batched.perturbed[1].draw == single.envs[1].unwrapped.perturbed.draw
+
+
+def test_a_member_with_a_non_finite_observation_terminates_and_resets_as_the_single_environment(monkeypatch):
+    from quadctl.envs.curriculum import Curriculum
+    from quadctl.envs.randomization import Randomization
+    from quadctl.suite import curriculum_terrain
+
+    config = EnvConfig(
+        terrain=curriculum_terrain(Curriculum(kinds=("slopes", "blocks"), start_level=3)),
+        observation="proprio",
+        randomization=Randomization(friction=(0.5, 1.2), obs_noise=1.0),
+        episode_seconds=1.0,
+        randomize=True,
+    )
+    batched, single = _pair(config, 3, 2)
+    np.testing.assert_array_equal(batched.reset(), single.reset())
+    armed = {}
+    for side, sim in (("batched", batched.sims[1]), ("single", single.envs[1].unwrapped.sim)):
+        # Member 1's physics stays finite; its next reading once armed has a non-finite joint
+        # position and the trunk 100 m ahead (the walk its curriculum measures).
+        def read_raw(out, read=sim.read_raw, side=side):
+            read(out)
+            if armed.pop(side, False):
+                out[0] += 100.0
+                out[13] = np.inf
+
+        monkeypatch.setattr(sim, "read_raw", read_raw)
+    rng = np.random.default_rng(6)
+    for t in range(20):
+        if t == 5:
+            armed.update(batched=True, single=True)
+        actions = rng.uniform(-1, 1, size=(3, 16)).astype(np.float32)
+        _, ib, is_ = _step_both(batched, single, actions)
+        assert bool(ib[1].get("diverged")) == bool(is_[1]["diverged"]) == (t == 5)
+    for member, env in zip(batched.terrains, single.envs, strict=True):
+        assert member.curriculum.levels == env.unwrapped.terrain.curriculum.levels
+    assert batched.perturbed[1].draw == single.envs[1].unwrapped.perturbed.draw
+    batched.close()
+
+
+def test_a_step_before_reset_is_refused():
+    venv = BatchedWalkVecEnv(CONFIG, 2, n_threads=1)
+    with pytest.raises(ActionError, match=r"BatchedWalkVecEnv\.step before reset: call reset\(\) first"):
+        venv.step(np.zeros((2, 16), dtype=np.float32))
+    venv.reset()
+    venv.step(np.zeros((2, 16), dtype=np.float32))  # after it, steps are taken
+    venv.close()
 
 
 def test_bad_arguments_and_actions_are_refused():

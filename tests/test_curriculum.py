@@ -127,6 +127,24 @@ def test_an_environment_walks_its_curriculum():
     assert demotions >= 1
 
 
+def test_the_demotion_distance_is_the_controllers_nominal_gait_over_the_episode():
+    from quadctl.robot import load_robot
+    from quadctl.robots import RobotDataMissingError
+
+    terrain = curriculum_terrain(CUR)
+    by_seconds = make_env(EnvConfig(terrain=terrain, episode_seconds=2.0))
+    by_steps = make_env(EnvConfig(terrain=terrain, episode_steps=100))  # 100 steps of 0.02 s
+    assert by_steps.max_episode_steps == by_seconds.max_episode_steps == 100
+    assert by_steps.terrain.gait_distance == by_seconds.terrain.gait_distance == 0.3 * 2.0  # 0.3 m/s
+    try:
+        load_robot("go1")
+    except RobotDataMissingError:
+        pytest.skip("example-robot-data is not installed (pip install quadctl[robots])")
+    go1 = make_env(EnvConfig(robot="go1", terrain=terrain, episode_steps=100))
+    speed = go1.controller.nominal_params.nominal_speed()  # Go1's own gait, scaled from quadctl's
+    assert speed > 0.4 and go1.terrain.gait_distance == speed * 2.0
+
+
 def test_select_checkpoint_validates_a_curriculum_run_on_each_of_its_kinds(tmp_path):
     import json
 

@@ -155,7 +155,11 @@ class BatchedWalkVecEnv(VecEnv):
         self._ik_failures = np.zeros(n, dtype=np.int64)
         self._divergences = np.zeros(n, dtype=np.int64)
         #: Each member's terrain schedule (and curriculum state).
-        self.terrains = [TerrainSchedule(config, type(self).__name__, self.scaling.hip_height) for _ in range(n)]
+        # The controller's nominal gait (its default: the robot's ranges' defaults), as the single env's.
+        speed = (config.gait if config.gait is not None else self.ranges.defaults()).nominal_speed()
+        self.terrains = [
+            TerrainSchedule(config, type(self).__name__, self.scaling.hip_height, nominal_speed=speed) for _ in range(n)
+        ]
         self._x_start = np.zeros(n)
         self._started = np.zeros(n, dtype=bool)
         #: Each member's velocity command (None without commands) and randomisation (None without).
@@ -390,6 +394,8 @@ class BatchedWalkVecEnv(VecEnv):
         return self.footholds.offsets(heights, swing, leg_phase, duty)
 
     def step_wait(self) -> VecEnvStepReturn:
+        if not self._started.all():
+            raise ActionError(f"{type(self).__name__}.step before reset: call reset() first")
         n = self.num_envs
         deltas, residuals = self._split_actions(self._actions)
         c = self.controller
@@ -418,7 +424,18 @@ class BatchedWalkVecEnv(VecEnv):
         rows = self._raw[ok]
         finish_packed(rows)
         packed[ok] = rows
-        fresh, core = self._observe(list(range(n)), packed)
+        # Only the members still running are observed (and draw observation noise): the single
+        # environment returns at a divergence of its physics before it builds an observation.
+        fresh = np.zeros((n, self.config.observation_dim))
+        core = None if self.config.observation == "reference" else np.zeros((n, len(PROPRIO_NOISE)))
+        if ok.any():
+            fresh_ok, core_ok = self._observe(np.flatnonzero(ok).tolist(), rows)
+            fresh[ok] = fresh_ok
+            if core is not None:
+                core[ok] = core_ok
+        # Kept even when its observation is non-finite, as the single environment keeps its reading
+        # (the curriculum measures the episode's walk from it).
+        self._packed[ok] = packed[ok]
         # Non-finite, or so large that its square overflows: diverged either way (as the single env).
         newly = ok & ~np.isfinite(np.einsum("ij,ij->i", fresh, fresh))
         self._divergences[newly] += 1
@@ -426,7 +443,6 @@ class BatchedWalkVecEnv(VecEnv):
         ok = ~diverged
         obs = self._obs
         obs[ok] = fresh[ok]
-        self._packed[ok] = packed[ok]
         rpy_end = np.array([rpy_from_quat(*q) for q in packed[:, 3:7].tolist()])
         fell = ok & ((np.abs(rpy_end[:, 0]) > TILT_LIMIT) | (np.abs(rpy_end[:, 1]) > TILT_LIMIT))
         rewards = np.where(ok, self._rewards(packed, rpy_end, x_before, swing, fell, core)[0], 0.0)

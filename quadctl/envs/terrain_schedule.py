@@ -25,23 +25,32 @@ from quadctl.worlds import set_terrain
 
 class TerrainSchedule:
     """The terrain of each episode of one environment of ``config`` (levels relative to
-    ``hip_height``, the robot's nominal hip height [m]).
+    ``hip_height``, the robot's nominal hip height [m]; the curriculum's demotion scale from
+    ``nominal_speed``, the speed of the environment's controller's nominal gait [m/s]).
 
     Attributes:
         spec: the terrain of the episode in progress (None on a world file).
         curriculum: the environment's curriculum state (None without a curriculum).
     """
 
-    def __init__(self, config: EnvConfig, owner: str, hip_height: float = GaitParams.body_height) -> None:
+    def __init__(
+        self,
+        config: EnvConfig,
+        owner: str,
+        hip_height: float = GaitParams.body_height,
+        *,
+        nominal_speed: float,
+    ) -> None:
         self.config = config
         self.owner = owner
         #: The robot's nominal hip height [m]: terrain levels are relative to it.
         self.hip_height = hip_height
         self.spec: TerrainSpec | None = None
         self.curriculum: CurriculumState | None = None
-        gait = config.gait or GaitParams()
-        #: What the nominal gait covers in one episode [m] (the curriculum's demotion scale).
-        self.gait_distance = gait.nominal_speed() * config.episode_seconds
+        seconds = config.episode_seconds if config.episode_steps is None else config.episode_steps * config.policy_dt
+        #: What the controller's nominal gait covers in one episode [m] (the curriculum's demotion
+        #: scale).
+        self.gait_distance = nominal_speed * seconds
 
     @property
     def seed(self) -> int | None:

@@ -364,7 +364,12 @@ class QuadrupedWalkEnv(gym.Env):
         self._ik_failures = 0
         self._divergences = 0
         #: The terrain of each episode (and the curriculum's state).
-        self.terrain = TerrainSchedule(config, type(self).__name__, self.scaling.hip_height)
+        self.terrain = TerrainSchedule(
+            config,
+            type(self).__name__,
+            self.scaling.hip_height,
+            nominal_speed=self.controller.nominal_params.nominal_speed(),
+        )
         self._x_start = 0.0
         #: The velocity command in force (None without commands).
         self.commands = None if config.commands is None else CommandSchedule(config.commands)
