@@ -16,14 +16,20 @@ base position and linear velocity, which a robot estimates and which are taken h
 simulator (``base_position_estimate``, ``base_velocity_estimate``). Foot positions and velocities,
 on the layouts that read them (reference, local), the runner computes itself from the kinematics.
 
+A policy trained with commands follows the trial's commands: the environment's command schedule
+(the command its reset draws from the reset seed, and the resamples it draws while the trial
+runs, at the same simulated times) is handed to ``DeployRunner.set_command`` where the
+environment's step takes it, after the policy has seen the observation and before its action is
+applied, so both trials follow the same commands on the same ticks.
+
 Distance is measured as evaluate.py measures it (along the start heading, simulated time), and a
-fall as it detects one. ``--compare`` (default) then runs evaluate.py's own trial (the torch
-policy in the environment) and prints both distances and their difference. They do not agree to
-the bit: the runner's ONNX actions differ from torch's by up to ~1e-6, its foot states (from the
-kinematics; reference and local layouts) differ from MuJoCo's foot sensors by up to ~1e-13, and a
-17 s walk amplifies such differences (measured: -0.27 % and +0.13 % for the adaptive policy's
-trials 0 and 1, -0.26 % for the residual policy's trial 0; see tests/test_deploy.py for the
-step-by-step agreement).
+fall as it detects one (:func:`has_fallen`). ``--compare`` (default) then runs evaluate.py's own
+trial (the torch policy in the environment) and prints both distances and their difference. They
+do not agree to the bit: the runner's ONNX actions differ from torch's by up to ~1e-6, its foot
+states (from the kinematics; reference and local layouts) differ from MuJoCo's foot sensors by up
+to ~1e-13, and a 17 s walk amplifies such differences (measured: -0.27 % and +0.13 % for the
+adaptive policy's trials 0 and 1, -0.26 % for the residual policy's trial 0, -0.001 % for the
+command policy's trial 0; see tests/test_deploy.py for the step-by-step agreement).
 
 ``--bag DIR`` records the runner's trial as a ROS 2 bag (MCAP; quadctl.ros2.TrialBags), stamped with
 simulated time: ``DIR/runner_<trial>`` holds /clock, /joint_states, /joint_targets (the runner's
@@ -74,6 +80,16 @@ def measure(sim: Simulation, r: SensorReading) -> RobotMeasurement:
     )
 
 
+def has_fallen(sim: Simulation, r: SensorReading) -> bool:
+    """evaluate.py's fall: roll or pitch beyond ``TILT_LIMIT`` [rad], or the trunk less than
+    ``FALL_HEIGHT`` scaled to the robot's hip height (``robot.scale.height``) above the terrain
+    under it [m]."""
+    roll, pitch, _ = quat_to_rpy(r.body_quat)
+    fall_height = FALL_HEIGHT * sim.robot.scale.height
+    low = r.body_pos[2] - sim.terrain_height(r.body_pos[0], r.body_pos[1]) < fall_height
+    return max(abs(roll), abs(pitch)) > TILT_LIMIT or bool(low)
+
+
 def run_with_runner(
     policy_dir: Path,
     terrain_seed: int,
@@ -83,7 +99,8 @@ def run_with_runner(
     bag_name: str = "runner",
 ) -> dict:
     """One trial driven by the runner; distance along the start heading [m], fall, simulated time
-    at the end [s]. With ``bags``, every tick is recorded into the bag ``bag_name``."""
+    at the end [s]. With ``bags``, every tick is recorded into the bag ``bag_name``. A command
+    policy follows the environment's command schedule of the trial (see the module docstring)."""
     runner = DeployRunner.from_directory(policy_dir)
     # No domain randomisation: its observation noise, latency and pushes act inside the
     # environment's step, which the runner does not use (it reads the robot and sets its servos).
@@ -94,6 +111,19 @@ def run_with_runner(
     stand = runner.reset()
     if not np.array_equal(stand, sim.data.ctrl[: len(stand)]):
         print("note: the runner's standing targets differ from the environment's")
+    schedule = env.commands
+    if schedule is not None:
+        runner.set_command(*schedule.command)  # the reset's draw
+        policy = runner.policy
+
+        def policy_then_command(obs: np.ndarray) -> np.ndarray:
+            # The environment's step resamples after the observation, before the action.
+            action = policy(obs)
+            if schedule.update(env.np_random, sim.time):
+                runner.set_command(*schedule.command)
+            return action
+
+        runner.policy = policy_then_command
     start = sim.read()
     yaw0 = float(quat_to_rpy(start.body_quat)[2])
     heading = np.array([math.cos(yaw0), math.sin(yaw0)])
@@ -108,9 +138,7 @@ def run_with_runner(
         r = sim.read()
         if bags is not None:
             bags.recorder(bag_name).record(sim, r, out.q_target, runner.command)
-        roll, pitch, _ = quat_to_rpy(r.body_quat)
-        low = r.body_pos[2] - sim.terrain_height(r.body_pos[0], r.body_pos[1]) < FALL_HEIGHT
-        if max(abs(roll), abs(pitch)) > TILT_LIMIT or low:
+        if has_fallen(sim, r):
             fell = True
             break
     env.close()

@@ -26,6 +26,7 @@ with quadctl's own robot measured in the same process as the reference.
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import platform
@@ -55,6 +56,21 @@ FALL_HEIGHT = 0.05
 START_OFFSET = 0.2
 TEST_TERRAIN_SEED = 20_000
 RESET_SEED = 1000
+#: IK ticks at the start of each timing run left out of its figures (as bench.py's time_ik).
+WARMUP_TICKS = 20
+
+
+def timing_ticks(text: str) -> int:
+    """``--ticks``: an integer > :data:`WARMUP_TICKS`, so that some ticks are timed."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value <= WARMUP_TICKS:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is invalid; allowed: an integer > {WARMUP_TICKS} (the first {WARMUP_TICKS} ticks are not timed)"
+        )
+    return value
 
 
 def make_controller(robot: Robot, ranges: GaitRanges) -> BaselineController:
@@ -170,7 +186,8 @@ def gait_targets(robot: Robot, ticks: int) -> np.ndarray:
 
 
 def time_ik(robot: Robot, targets: np.ndarray) -> tuple[float, float, float]:
-    """(median us per tick, worst foot error [m], mean QPs per tick), the first 20 ticks excluded."""
+    """(median us per tick, worst foot error [m], mean QPs per tick), the first :data:`WARMUP_TICKS`
+    ticks excluded (``targets`` holds more)."""
     ik = WholeLegIK(robot, IKConfig())
     times, qps, solutions = [], [], []
     for target in targets:
@@ -180,7 +197,7 @@ def time_ik(robot: Robot, targets: np.ndarray) -> tuple[float, float, float]:
         qps.append(res.iterations)
         solutions.append(res.q)
     worst = max(float(np.abs(forward_kinematics(robot, q) - t).max()) for q, t in zip(solutions, targets, strict=True))
-    return statistics.median(times[20:]) * 1e6, worst, float(np.mean(qps[20:]))
+    return statistics.median(times[WARMUP_TICKS:]) * 1e6, worst, float(np.mean(qps[WARMUP_TICKS:]))
 
 
 def ik_figures(robot: Robot, reference: Robot, repeats: int, ticks: int) -> dict:
@@ -208,7 +225,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--trials", type=positive_int, default=20, help="trials per terrain")
     p.add_argument("--seconds", type=positive_float, default=17.0, help="simulated seconds per trial")
     p.add_argument("--repeats", type=positive_int, default=7, help="IK timing runs (medians)")
-    p.add_argument("--ticks", type=positive_int, default=500, help="controller ticks per IK timing run (> 20)")
+    p.add_argument(
+        "--ticks", type=timing_ticks, default=500, help=f"controller ticks per IK timing run (> {WARMUP_TICKS})"
+    )
     p.add_argument(
         "--json", type=output_path, default=Path("runs/other_robots.json"), help="where to write the figures"
     )

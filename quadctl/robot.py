@@ -352,6 +352,27 @@ def _leg_geometry(model: pin.Model, joint_ids: list[int], foot_id: int) -> LegGe
     )
 
 
+#: Signs of the hip's (x, y) in the body frame of each leg role (x forward, y left): FL, FR, RL, RR.
+_ROLE_QUADRANTS: tuple[tuple[int, int], ...] = ((1, 1), (1, -1), (-1, 1), (-1, -1))
+
+
+def _check_leg_quadrants(spec: RobotSpec, legs: tuple[LegGeometry, ...]) -> None:
+    """:class:`ModelStructureError` unless each leg's hip (its first joint) sits in its role's
+    quadrant of the body frame: a leg listed in another leg's role would be driven as that leg."""
+    allowed = ", ".join(
+        f"{role} {'+' if sx > 0 else '-'}x {'+' if sy > 0 else '-'}y"
+        for role, (sx, sy) in zip(LEG_NAMES, _ROLE_QUADRANTS, strict=True)
+    )
+    for k, (role, (sx, sy)) in enumerate(zip(LEG_NAMES, _ROLE_QUADRANTS, strict=True)):
+        x, y = (float(v) for v in legs[k].p_hip_in_body[:2])
+        if not (x * sx > 0 and y * sy > 0):
+            raise ModelStructureError(
+                f"leg {spec.leg_names[k]!r} (joint {spec.joint_names[k][0]!r}) is listed in role {role}, but its hip "
+                f"sits at x = {x:.4g} m, y = {y:.4g} m in the body frame; allowed: a hip in its role's quadrant "
+                f"({allowed}): list the legs in the order FL, FR, RL, RR"
+            )
+
+
 def _as_spec(robot: RobotSpec | str | None) -> RobotSpec:
     if robot is None:
         return builtin_spec("quadctl")
@@ -381,7 +402,9 @@ def load_robot(
         UnknownNameError: an unknown built-in robot, or a joint the URDF does not have.
         quadctl.robots.RobotDataMissingError: a built-in robot whose package is not installed.
         ModelStructureError: a part is missing, a foot depends on the wrong joints (the error
-            names the joint), or MuJoCo cannot compile the MJCF.
+            names the joint), a leg's hip is not in its role's quadrant of the body frame (FL
+            at +x +y, FR +x -y, RL -x +y, RR -x -y: the legs listed in another order), or MuJoCo
+            cannot compile the MJCF.
         ModelMismatchError: the MJCF disagrees with the URDF or the spec (names, limits, mass,
             foot positions, servos, sensors, feet). There is no way to accept a mismatched MJCF.
     """
@@ -407,6 +430,7 @@ def load_robot(
 
     q_min, q_max = _resolve_limits(spec, pin_model, pin_q_ids)
     legs = tuple(_leg_geometry(pin_model, joint_ids[k], foot_ids[k]) for k in range(4))
+    _check_leg_quadrants(spec, legs)
     total_mass = float(sum(inertia.mass for inertia in pin_model.inertias))
     reach = legs[0].thigh_length + legs[0].shank_length
     q_standing = _standing_pose(spec, q_min, q_max)

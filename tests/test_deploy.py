@@ -345,3 +345,109 @@ def test_bench_deploy_section_reports_the_runner_step_of_the_deployable_policy(t
     parts = result["deploy_policy_us_per_step"], result["deploy_controller_us_per_step"]
     # both parts measured (a timer that never ran reads 0), each a part of the whole step
     assert 0 < min(parts) and max(parts) < result["deploy_us_per_step"] and len(result["deploy_runs"]) == 1
+
+
+def test_a_custom_controller_period_keeps_the_policy_at_its_training_rate(robot):
+    """dt_control = 10 ms under a 20 ms policy period: the policy acts every second tick (5 times
+    in 10 ticks, 50 Hz), the controller every tick; a period that does not divide 20 ms is refused."""
+    config = EnvConfig(action="residual")
+    calls = []
+
+    def policy(obs):
+        calls.append(obs)
+        return np.zeros(12, dtype=np.float32)
+
+    runner = DeployRunner(policy, config, robot=robot, dt_control=0.01)
+    assert runner.control_ticks == 2
+    stand = runner.reset()
+    m = RobotMeasurement(
+        stand, np.zeros(12), np.array([1.0, 0, 0, 0]), np.zeros(3), np.ones(4), np.zeros(3), np.zeros(3)
+    )
+    acted = [runner.step(m).action is not None for _ in range(10)]
+    assert acted == [True, False] * 5 and len(calls) == 5
+    for bad in (0.015, 0.04):
+        with pytest.raises(ConfigError, match=rf"dt_control = {bad} .*policy_dt = 0.02 s"):
+            DeployRunner(policy, config, robot=robot, dt_control=bad)
+
+
+def test_the_controller_levels_and_holds_heading_from_the_normalised_quaternion(robot):
+    """The IMU's quaternion need not be normalised: scaled by 0.5 or 2 (exact in floating point),
+    the same pose gives bitwise the same joint targets on policy and controller-only ticks, and
+    the pose (roll 0.1 rad, yaw 0.5 rad) moves them away from those of the level pose."""
+    config = EnvConfig(action="residual")
+    runner = DeployRunner(lambda o: np.zeros(12, dtype=np.float32), config, robot=robot, dt_control=0.01)
+    (cr, sr), (cy, sy) = (np.cos(0.05), np.sin(0.05)), (np.cos(0.25), np.sin(0.25))
+    q = np.array([cy * cr, cy * sr, sy * sr, sy * cr])  # yaw 0.5 rad times roll 0.1 rad
+    targets = {}
+    for scale in (0.0, 1.0, 0.5, 2.0):  # 0.0: the level pose
+        stand = runner.reset()
+        quat = np.array([1.0, 0.0, 0.0, 0.0]) if scale == 0.0 else q * scale
+        m = RobotMeasurement(stand, np.zeros(12), quat, np.zeros(3), np.ones(4), np.zeros(3), np.zeros(3))
+        targets[scale] = np.array([runner.step(m).q_target for _ in range(6)])
+    np.testing.assert_array_equal(targets[0.5], targets[1.0])
+    np.testing.assert_array_equal(targets[2.0], targets[1.0])
+    assert np.abs(targets[1.0] - targets[0.0]).max() > 1e-3
+
+
+@pytest.mark.parametrize("layout", ["reference", "local", "proprio"])
+def test_non_finite_foot_contacts_are_refused_naming_the_field(robot, layout):
+    """A NaN or infinite contact flag is a MeasurementError, not a foot read as off the ground."""
+    from quadctl.deploy.state import StateEstimate
+
+    estimate = StateEstimate(robot, layout)
+    good = RobotMeasurement(
+        robot.q_nominal(),
+        np.zeros(12),
+        np.array([1.0, 0, 0, 0]),
+        np.zeros(3),
+        np.ones(4),
+        np.zeros(3),
+        np.zeros(3),
+        0.2,
+    )
+    reading, _ = estimate.reading(good)
+    np.testing.assert_array_equal(reading.foot_contact, [1.0, 1.0, 1.0, 1.0])
+    for bad in (np.nan, np.inf):
+        contacts = np.array([1.0, bad, 0.0, 1.0])
+        with pytest.raises(MeasurementError, match="foot_contacts holds NaN or infinite values"):
+            estimate.reading(good._replace(foot_contacts=contacts))
+
+
+@pytest.mark.skipif(
+    not (REPO_ROOT / "policies" / "command_walk" / POLICY_DIR / ONNX_FILE).is_file(), reason="no shipped command policy"
+)
+def test_deploy_runner_example_follows_the_trials_commands(tmp_path):
+    """examples/deploy_runner.py on the command policy: the runner follows the evaluation trial's
+    commands (trial 3 draws a first command at its reset and resamples 1.04 s later), so the two
+    distances agree as for the other policies, to well under 1 %."""
+    out = tmp_path / "result.json"
+    policy = REPO_ROOT / "policies" / "command_walk" / POLICY_DIR
+    assert example.main(["--policy", str(policy), "--trial", "3", "--seconds", "2", "--json", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert not result["runner"]["fell"] and not result["evaluate"]["fell"]
+    assert result["runner"]["time"] == result["evaluate"]["time"]
+    assert abs(result["evaluate"]["distance"]) > 0.3  # it walks
+    assert abs(result["relative_difference"]) < 1e-3
+
+
+def test_deploy_runner_example_detects_a_fall_at_the_robots_scaled_fall_height(robot):
+    """The example's fall is evaluate.py's: the trunk below FALL_HEIGHT times the robot's height
+    scale above the terrain (0.05 m for quadctl's robot, 0.0747 m for the Go1, 1.49 times taller)."""
+    from quadctl.evaluation import FALL_HEIGHT
+    from quadctl.robot import load_robot
+    from quadctl.robots import RobotDataMissingError
+    from quadctl.ros2.bridge import make_simulation
+    from quadctl.worlds import world_for_robot
+
+    try:
+        go1 = load_robot("go1")
+    except RobotDataMissingError:
+        pytest.skip("example-robot-data is not installed (pip install quadctl[robots])")
+    for r, fall_height in ((robot, 0.05), (go1, 0.07465)):
+        assert FALL_HEIGHT * r.scale.height == pytest.approx(fall_height, abs=1e-4)
+        sim = make_simulation(world_for_robot("flat", r), r)
+        sim.reset(r.q_nominal())
+        reading = sim.read()
+        for z, fallen in ((fall_height - 0.002, True), (fall_height + 0.002, False)):
+            low = reading._replace(body_pos=np.array([0.0, 0.0, z]))
+            assert example.has_fallen(sim, low) is fallen, (r.name, z)

@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import load_script
 
 from quadctl import paths
 from quadctl.analytic_ik import AnalyticIKUnsupportedError, analytic_ik
@@ -344,6 +345,32 @@ def test_a_leg_listed_out_of_chain_order_is_refused(robot):
         load_robot(spec.replace(joint_names=joints))
 
 
+@pytest.mark.parametrize(
+    ("perm", "role", "leg", "hip"),
+    [
+        ((1, 0, 3, 2), "FL", "FR", "x = 0.12 m, y = -0.05 m"),  # the Unitree SDK's order FR, FL, RR, RL
+        ((2, 1, 0, 3), "FL", "RL", "x = -0.12 m, y = 0.05 m"),  # front and rear swapped
+        ((0, 1, 3, 2), "RL", "RR", "x = -0.12 m, y = -0.05 m"),
+    ],
+)
+def test_legs_listed_in_the_wrong_roles_are_refused_naming_the_leg_and_its_hip(perm, role, leg, hip):
+    spec = builtin_spec("quadctl")
+    pose = spec.standing_pose
+    wrong = spec.replace(
+        mjcf=None,
+        leg_names=tuple(spec.leg_names[k] for k in perm),
+        joint_names=tuple(spec.joint_names[k] for k in perm),
+        foot_frames=tuple(spec.foot_frames[k] for k in perm),
+        standing_pose=None if pose is None else tuple(v for k in perm for v in pose[3 * k : 3 * k + 3]),
+    )
+    message = (
+        rf"leg '{leg}' \(joint '{leg}_hip_abd'\) is listed in role {role}, but its hip sits at {hip} in the body "
+        r"frame; allowed: a hip in its role's quadrant \(FL \+x \+y, FR \+x -y, RL -x \+y, RR -x -y\)"
+    )
+    with pytest.raises(ModelStructureError, match=message):
+        load_robot(wrong)
+
+
 def test_an_unknown_joint_lists_the_urdf_joints():
     spec = builtin_spec("quadctl")
     joints = (("FL_hip_abd", "FL_hip_flex", "FL_ankle"), *spec.joint_names[1:])
@@ -517,3 +544,20 @@ def test_visual_meshes_are_found_from_their_package_paths_and_unreadable_ones_ar
     assert len(visual) == 17 and all(model.geom_contype[g] == 0 for g in visual)
     go1 = load_robot(builtin_spec("go1").replace(visual=True))
     assert any("trunk.dae (.dae) is not a format MuJoCo reads" in note for note in go1.notes)
+
+
+def test_other_robots_example_refuses_ik_timing_runs_of_20_ticks_or_fewer(tmp_path, capsys, robot):
+    """``--ticks`` must leave ticks to time after the first 20 (warm-up): 20 or fewer is one usage
+    line and exit status 2 before anything runs; 21 gives the figures of one timed tick."""
+    other = load_script("examples/other_robots.py")
+    out = tmp_path / "o.json"
+    fast = ["--robots", "quadctl", "--trials", "1", "--seconds", "0.1", "--repeats", "1", "--json", str(out)]
+    for ticks in ("20", "5", "x"):
+        assert other.main([*fast, "--ticks", ticks]) == 2
+        assert capsys.readouterr().err.splitlines() == [
+            f"other_robots.py: error: argument --ticks: {ticks!r} is invalid; allowed: an integer > 20 "
+            "(the first 20 ticks are not timed) (see other_robots.py --help)"
+        ]
+    assert not out.exists()
+    us, worst, qps = other.time_ik(robot, other.gait_targets(robot, 21))
+    assert us > 0 and worst < 1e-3 and qps >= 1

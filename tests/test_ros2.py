@@ -26,7 +26,7 @@ from quadctl import paths
 from quadctl.envs import EnvConfig, make_env
 from quadctl.errors import ActionError, ConfigError, UnknownNameError
 from quadctl.evaluation import run_trials, trial_specs, zero_policy
-from quadctl.robot import FOOT_FRAMES, JOINT_NAMES, LEG_NAMES
+from quadctl.robot import FOOT_FRAMES, JOINT_NAMES, LEG_NAMES, load_robot
 from quadctl.ros2 import topics
 from quadctl.ros2.__main__ import parser
 from quadctl.ros2.bag import BagRecorder, TrialBags
@@ -685,3 +685,62 @@ def test_bag_without_rosbags_is_one_typed_line(tmp_path, tool, args):
         "(run with --debug for the traceback)"
     ]
     assert not (tmp_path / "bags").exists() and not (tmp_path / "out.json").exists()
+
+
+def test_bag_of_another_robot_reads_its_own_mujoco_names(tmp_path):
+    """A Go1 bag: the state is read through the robot's MuJoCo names (robot.mj), so joint states,
+    targets, efforts and foot contact forces are the Go1's own, in role order."""
+    from quadctl.robots import RobotDataMissingError
+    from quadctl.worlds import world_for_robot
+
+    try:
+        go1 = load_robot("go1")
+    except RobotDataMissingError:
+        pytest.skip("example-robot-data is not installed (pip install quadctl[robots])")
+    sim = make_simulation(world_for_robot("flat", go1), go1)
+    driver = BaselineDriver(go1)
+    driver.reset(sim)
+    m = sim.model
+    act = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in go1.mj.joints]
+    touch = [m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)] for n in go1.mj.foot_touch_sensors]
+    expected = []  # (reading, q_target, actuator forces [N m], touch forces [N]) per tick
+    path = tmp_path / "go1"
+    with BagRecorder(path) as bag:
+        for _ in range(20):
+            reading, q_target = _tick(sim, driver)
+            bag.record(sim, reading, q_target)
+            expected.append((reading, q_target.copy(), sim.data.actuator_force[act].copy(), sim.data.sensordata[touch]))
+            sim.step()
+    with Reader(path) as reader:
+        messages: dict[str, list] = {t.name: [] for t in topics.BAG_TOPICS}
+        for conn, _, raw in reader.messages():
+            messages[conn.topic].append(TYPESTORE.deserialize_cdr(raw, conn.msgtype))
+    assert len(messages["/joint_states"]) == 20
+    for js, jt, fc, (reading, q_target, tau, force) in zip(
+        messages["/joint_states"], messages["/joint_targets"], messages["/foot_contacts"], expected, strict=True
+    ):
+        np.testing.assert_array_equal(js.position, reading.q)
+        np.testing.assert_array_equal(js.effort, tau)
+        np.testing.assert_array_equal(jt.position, q_target)
+        np.testing.assert_array_equal(fc.effort, force)
+        np.testing.assert_array_equal(fc.position, reading.foot_contact)
+    assert max(float(fc.effort.max()) for fc in messages["/foot_contacts"]) > 10.0  # it stands on them [N]
+
+
+def test_a_bag_whose_first_record_fails_leaves_no_directory(tmp_path, walking):
+    sim, _ = walking
+    bag = BagRecorder(tmp_path / "b")
+    with pytest.raises(ActionError):
+        bag.record(sim, q_target=np.zeros(3))
+    bag.close()
+    assert not (tmp_path / "b").exists()
+    assert not bag.started
+    with TrialBags(tmp_path / "bags", ["t"]) as bags:
+        with pytest.raises(ActionError):
+            bags.recorder("t").record(sim, q_target=np.zeros(3))
+    assert bags.written == [] and not (tmp_path / "bags").exists()
+    with TrialBags(tmp_path / "bags", ["t"]) as bags:  # the names are free: a second try records
+        bags.recorder("t").record(sim)
+    assert bags.written == [tmp_path / "bags" / "t"]
+    with Reader(tmp_path / "bags" / "t") as reader:
+        assert reader.message_count == 7

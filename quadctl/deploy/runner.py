@@ -9,8 +9,8 @@ per policy step and controller tick:
    action, clipped to [-1, 1] and scaled as the environment scales it (gait-parameter entries by
    :func:`~quadctl.envs.scaling.param_action_scales`: deltas or offsets as ``env.param_action``
    says, scaled to the robot; residuals by ``residual_scale``), applied to the controller;
-2. the controller's tick (gait, residuals, attitude levelling and heading hold from the IMU's
-   roll, pitch, yaw, QP IK): 12 joint targets.
+2. the controller's tick (gait, residuals, attitude levelling and heading hold from the roll,
+   pitch, yaw of the IMU's normalised quaternion, QP IK): 12 joint targets.
 
 It needs NumPy, onnxruntime and quadctl's controller (Pinocchio); neither torch nor
 stable-baselines3 is imported.
@@ -28,7 +28,7 @@ import numpy as np
 from quadctl.controller import AdaptiveController
 from quadctl.deploy.measurement import RobotMeasurement
 from quadctl.deploy.onnx_policy import OnnxPolicy
-from quadctl.deploy.state import StateEstimate
+from quadctl.deploy.state import StateEstimate, unit_quaternion
 from quadctl.envs.config import EnvConfig
 from quadctl.envs.scaling import env_robot, robot_scaling
 from quadctl.envs.walk import ObservationLayout
@@ -67,7 +67,13 @@ class DeployRunner:
             (:meth:`from_directory`).
         env: the policy's environment configuration (its layout, action mode, gait, rates).
         robot: the robot (loaded when None).
-        dt_control: controller period [s]; ``env.control_dt`` when None.
+        dt_control: controller period [s]; ``env.control_dt`` when None. It must divide
+            ``env.policy_dt``, so that the policy acts at its training rate (every
+            ``env.policy_dt / dt_control`` ticks, :attr:`control_ticks`).
+
+    Raises:
+        ConfigError: ``env`` is not an :class:`EnvConfig`, or reads a terrain map (height scan,
+            footholds); ``dt_control`` is not > 0 or does not divide ``env.policy_dt``.
 
     Call :meth:`reset` before walking (it returns the standing targets to hold while the robot
     settles), then :meth:`step` once per controller tick.
@@ -95,7 +101,16 @@ class DeployRunner:
         self.dt_control = float(env.control_dt if dt_control is None else dt_control)
         if not (math.isfinite(self.dt_control) and self.dt_control > 0):
             raise ConfigError("DeployRunner", "dt_control", dt_control, "> 0 s")
-        self.control_ticks = round(env.policy_dt / env.control_dt)
+        ticks = env.policy_dt / self.dt_control
+        if not (abs(ticks - round(ticks)) < 1e-9 and round(ticks) >= 1):
+            raise ConfigError(
+                "DeployRunner",
+                "dt_control",
+                dt_control,
+                f"a divisor of the policy period env.policy_dt = {env.policy_dt} s (policy_dt / n, n an integer >= 1)",
+            )
+        #: Controller ticks per policy tick: ``env.policy_dt / dt_control``.
+        self.control_ticks = round(ticks)
         ranges = self.scaling.ranges
         self.controller = AdaptiveController(
             self.robot,
@@ -139,6 +154,7 @@ class DeployRunner:
 
         Raises:
             ManifestError, PolicyFormatError: naming the file at fault.
+            ConfigError: ``dt_control`` does not divide the policy period (see :class:`DeployRunner`).
         """
         directory = Path(directory)
         if ONNX_FILE not in read_manifest(directory):
@@ -201,7 +217,6 @@ class DeployRunner:
             obs = self.observation(m)
             action = np.asarray(self.policy(obs))
             self.controller.apply_action(*self.scale_action(action))
-        quat = np.asarray(m.imu_orientation, dtype=float).tolist()
-        out = self.controller.step(self.dt_control, rpy_from_quat(*quat))
+        out = self.controller.step(self.dt_control, rpy_from_quat(*unit_quaternion(m)))
         self._tick += 1
         return RunnerStep(out.q_target, action, obs, bool(out.ik_failed))

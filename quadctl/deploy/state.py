@@ -82,11 +82,12 @@ class StateEstimate:
         packed[10:13] = w_body
         packed[13:25] = q
         packed[25:37] = dq
-        packed[61:65] = _vector(m, "foot_contacts") > 0.5
+        contacts = _vector(m, "foot_contacts")
+        packed[61:65] = contacts > 0.5
         w, x, y, z = quat.tolist()
         norm2 = w * w + x * x + y * y + z * z  # as Simulation.read, to the bit
         # One product for the hot path; a non-finite (or absurdly large) value gets the named check.
-        if not (math.isfinite(packed[:37] @ packed[:37] + norm2) and norm2 > 0.0):
+        if not (math.isfinite(packed[:37] @ packed[:37] + contacts @ contacts + norm2) and norm2 > 0.0):
             for name in (*_MEASURED, *self.required):
                 checked_field(m, name)
             if not norm2 > 0.0:
@@ -113,6 +114,25 @@ class StateEstimate:
             v[37:49].reshape(4, 3), v[49:61].reshape(4, 3), v[61:65], v,
         )  # fmt: skip
         return reading, rot
+
+
+def unit_quaternion(m: RobotMeasurement) -> tuple[float, float, float, float]:
+    """(w, x, y, z): the IMU quaternion divided by its norm, with :meth:`StateEstimate.reading`'s
+    arithmetic (the same bits as the reading's ``body_quat``).
+
+    Raises:
+        MeasurementError: ``imu_orientation`` is missing, misshapen, not finite, zero, or too
+            large for its squares.
+    """
+    w, x, y, z = _vector(m, "imu_orientation").tolist()
+    norm2 = w * w + x * x + y * y + z * z
+    if not (math.isfinite(norm2) and norm2 > 0.0):
+        checked_field(m, "imu_orientation")
+        if not norm2 > 0.0:
+            raise MeasurementError("RobotMeasurement.imu_orientation is the zero quaternion")
+        raise MeasurementError(f"RobotMeasurement.imu_orientation is too large (its squares overflow): {[w, x, y, z]}")
+    norm = math.sqrt(norm2)
+    return w / norm, x / norm, y / norm, z / norm
 
 
 #: Fields every layout needs.

@@ -106,6 +106,9 @@ def _checked_options(
 class BagRecorder:
     """Records the topics of :data:`quadctl.ros2.topics.BAG_TOPICS` into a new ROS 2 bag.
 
+    The bag directory is created by the first :meth:`record` that reads the simulation's state,
+    so a recorder that records nothing, or whose first record fails, leaves no directory.
+
     Args:
         path: the bag directory to create (it must not exist).
         rates: per-topic rates [Hz], by topic name (``{"/tf": 25.0}``); a topic not named is
@@ -136,19 +139,33 @@ class BagRecorder:
             raise RecordingError(self.path, "exists already; a recorder only creates new bags")
         self.schedule = schedule
         self._encoder = FrameEncoder([t.name for t in BAG_TOPICS])
-        self._writer = Writer(self.path, version=BAG_VERSION, storage_plugin=STORAGES[storage])
-        if compress:
-            self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
-        self._writer.set_custom_data("quadctl.version", quadctl.__version__)
-        self._writer.set_custom_data("quadctl.time", "simulated")
-        self._writer.open()
+        self._storage, self._compress = STORAGES[storage], compress
+        self._writer: Writer | None = None
+        self._started = self._closed = False
         self._connections: dict[str, Any] = {}
-        for spec in BAG_TOPICS:
-            if not spec.needs_command:  # command topics are added when a command first comes
-                self._add_connection(spec)
         self._reader: StateReader | None = None
         self._last_stamp: int | None = None
         self.counts: dict[str, int] = dict.fromkeys((t.name for t in BAG_TOPICS), 0)
+
+    @property
+    def started(self) -> bool:
+        """Whether the bag directory exists: from the first successful :meth:`record` on."""
+        return self._started
+
+    def _open(self) -> Writer:
+        if self.path.exists():
+            raise RecordingError(self.path, "exists already; a recorder only creates new bags")
+        writer = Writer(self.path, version=BAG_VERSION, storage_plugin=self._storage)
+        if self._compress:
+            writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+        writer.set_custom_data("quadctl.version", quadctl.__version__)
+        writer.set_custom_data("quadctl.time", "simulated")
+        writer.open()
+        self._writer, self._started = writer, True
+        for spec in BAG_TOPICS:
+            if not spec.needs_command:  # command topics are added when a command first comes
+                self._add_connection(spec)
+        return writer
 
     def _add_connection(self, spec: topics.TopicSpec) -> Any:
         conn = self._writer.add_connection(
@@ -174,12 +191,14 @@ class BagRecorder:
                 while one is given, ``/cmd_vel`` and ``/cmd_vel_in_force`` are recorded too.
 
         Raises:
-            RecordingError: the recorder is closed, or simulated time did not advance since the
-                last call (a reset: record each episode into its own bag).
+            RecordingError: the recorder is closed, simulated time did not advance since the
+                last call (a reset: record each episode into its own bag), or the bag directory
+                appeared since the recorder was made.
             StaleReadingError: ``reading`` is not of the simulation's current time.
             ActionError: ``q_target`` is not (12,) or ``command`` not three finite numbers.
+            ModelStructureError: the simulation's world lacks a name of its robot's MJCF.
         """
-        if self._writer is None:
+        if self._closed:
             raise RecordingError(self.path, "the recorder is closed")
         if self._reader is None or self._reader.sim is not sim:
             self._reader = StateReader(sim)
@@ -193,6 +212,7 @@ class BagRecorder:
                 "record each episode into its own bag",
             )
         self._last_stamp = stamp
+        writer = self._writer if self._writer is not None else self._open()
         self._encoder.encode(state)
         for name in self.schedule.due(stamp):
             spec = topics.TOPIC_BY_NAME[name]
@@ -202,7 +222,7 @@ class BagRecorder:
                 conn = self._connections[name] if name in self._connections else self._add_connection(spec)
             else:
                 conn = self._connections[name]
-            self._writer.write(conn, stamp, self._encoder.payload(name))
+            writer.write(conn, stamp, self._encoder.payload(name))
             self.counts[name] += 1
 
     def on_step(self, env: Any) -> None:
@@ -213,7 +233,9 @@ class BagRecorder:
         self.record(env.sim, command=None if commands is None else commands.command)
 
     def close(self) -> None:
-        """Finish the storage file and write ``metadata.yaml`` (idempotent)."""
+        """Finish the storage file and write ``metadata.yaml`` (idempotent; without a bag
+        directory, see :attr:`started`, nothing is written)."""
+        self._closed = True
         if self._writer is not None:
             writer, self._writer = self._writer, None
             writer.close()
@@ -241,7 +263,7 @@ class TrialBags:
     A loop that drives the simulation itself takes the recorder: ``bags.recorder(name).record(...)``.
 
     Args:
-        directory: where the bags go (created with the first bag).
+        directory: where the bags go (created with the first bag that records).
         names: the bags that will be written, checked now: none may exist yet (so that a long run
             does not stop at its last trial on an old bag). Others may still be recorded.
         rates, storage, compress: the options of every :class:`BagRecorder`.
@@ -284,7 +306,6 @@ class TrialBags:
         if name != self._name or self._bag is None:
             path = self._path(name)
             self.close()
-            self.directory.mkdir(parents=True, exist_ok=True)
             self._bag = BagRecorder(path, **self._options)
             self._name = name
         return self._bag
@@ -294,11 +315,14 @@ class TrialBags:
         self.recorder(name).on_step(env)
 
     def close(self) -> Path | None:
-        """Close the open bag; its directory, or None when none was open."""
+        """Close the open bag; its directory, or None when none was open or it recorded nothing
+        (:attr:`BagRecorder.started`)."""
         if self._bag is None:
             return None
         bag, self._bag, self._name = self._bag, None, None
         bag.close()
+        if not bag.started:
+            return None
         self.written.append(bag.path)
         return bag.path
 

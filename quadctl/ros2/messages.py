@@ -262,8 +262,10 @@ class StateReader:
     publisher that computes on another thread. Both give bitwise the same state.
 
     Args:
-        sim: the simulation. Its model names the robot's actuators, foot sites and touch sensors
-            (``JOINT_NAMES``, ``FOOT_FRAMES``, ``<leg>_foot_touch`` of ``models/robot.xml``).
+        sim: the simulation. Its robot's MuJoCo names (``sim.robot.mj``) give the actuators, foot
+            sites and foot touch sensors read, in role order; the messages name the joints, legs
+            and foot frames with quadctl's role names (``JOINT_NAMES``, ``LEG_NAMES``,
+            ``FOOT_FRAMES``) whatever the robot.
 
     Raises:
         ModelStructureError: the world lacks one of those names.
@@ -271,10 +273,11 @@ class StateReader:
 
     def __init__(self, sim: Simulation) -> None:
         m, d = sim.model, sim.data
+        names = sim.robot.mj
         self.sim = sim
-        self._act = np.array([_id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in JOINT_NAMES])
-        sites = [_id(m, mujoco.mjtObj.mjOBJ_SITE, f) for f in FOOT_FRAMES]
-        touch = [_id(m, mujoco.mjtObj.mjOBJ_SENSOR, f"{leg}_foot_touch") for leg in LEG_NAMES]
+        self._act = np.array([_id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in names.joints])
+        sites = [_id(m, mujoco.mjtObj.mjOBJ_SITE, f) for f in names.foot_sites]
+        touch = [_id(m, mujoco.mjtObj.mjOBJ_SENSOR, n) for n in names.foot_touch_sensors]
         trunk = sim.trunk_id
         foot_bodies = np.array([m.site_bodyid[i] for i in sites])
         # Orientation of each foot site in its body, as the right factor of q_body * q_site
