@@ -19,11 +19,12 @@ Measured over the simulated time after ``--warmup`` seconds (the command ramps u
 - mechanical power: the time average of ``sum_joints max(tau * qdot, 0)`` [W], the positive
   work of the actuators (a servo that brakes does not give energy back), with ``tau`` the MuJoCo
   actuator force and ``qdot`` the joint velocity (the joints' back-EMF damping is not in
-  ``tau``). It is summed at every physics step through MuJoCo's control callback, which runs when
-  the forces applied over the step just taken and the velocity it ended with are both at hand,
-  so the sum is the exact work of the discrete integration; sampling once per control tick
-  instead misses the servo's torque peaks after each new target (it reads about 2.4 times less).
-  ``sum |tau * qdot|`` is written too (``power_abs_w``);
+  ``tau``). It is summed over every physics step by the simulation's work meter
+  (:attr:`quadctl.sim.Simulation.meter_work`, which the trial loop switches on): the forces a step
+  applied times the velocity it integrated the positions with, the work of the discrete
+  integration; sampling once per control tick instead misses the servo's torque peaks after each
+  new target (it reads about 2.4 times less). ``sum |tau * qdot|`` is written too
+  (``power_abs_w``);
 - cost of transport: power / (m g v), with m the robot's total mass.
 
 Writes ``<out>/gait_patterns.json`` (every trial, per-point means, and the cheapest gait per
@@ -38,7 +39,6 @@ import sys
 import time
 from pathlib import Path
 
-import mujoco
 import numpy as np
 
 from quadctl.cli import ArgumentParser, command, nonnegative_float, positive_float, positive_int
@@ -52,43 +52,28 @@ from quadctl.gait import GAIT_PATTERNS, GaitParams
 TRACKING_TOLERANCE = 0.25
 
 
-class PowerMeter:
-    """Actuator power at every physics step, from MuJoCo's control callback.
+class WorkLog:
+    """The servos' work counters (:attr:`quadctl.sim.Simulation.work_positive` and ``work_abs``,
+    summed over every physics step of a trial) after each policy step, for the mean power over a
+    window of the trial."""
 
-    At the callback of a step, ``data.actuator_force`` still holds the forces applied over the
-    previous step and ``data.qvel`` the velocity that step integrated positions with, so each
-    sample is the power over the step that ends at ``data.time``. A second callback at the same
-    time (``mj_forward`` without a step) is skipped.
-    """
+    def __init__(self, env) -> None:
+        self.env = env
+        self.work: list[tuple[float, float]] = []
 
-    def __init__(self, model: mujoco.MjModel) -> None:
-        joints = model.actuator_trnid[:, 0]
-        self.dof = model.jnt_dofadr[joints]
-        self.times: list[float] = []
-        self.positive: list[float] = []
-        self.absolute: list[float] = []
+    def start(self) -> None:
+        """Before a trial: the counters where it begins (its reset steps no physics)."""
+        sim = self.env.sim
+        self.work = [(sim.work_positive, sim.work_abs)]
 
-    def clear(self) -> None:
-        self.times.clear()
-        self.positive.clear()
-        self.absolute.clear()
+    def __call__(self, env) -> None:  # run_trial's on_step
+        self.work.append((env.sim.work_positive, env.sim.work_abs))
 
-    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        t = float(data.time)
-        if self.times and t == self.times[-1]:
-            return
-        p = data.actuator_force * data.qvel[self.dof]
-        self.times.append(t)
-        self.positive.append(float(np.maximum(p, 0.0).sum()))
-        self.absolute.append(float(np.abs(p).sum()))
-
-    def mean(self, t_from: float, t_to: float) -> tuple[float, float]:
-        """Mean positive and absolute power [W] over the steps ending in (t_from, t_to] [s]."""
-        t = np.array(self.times)
-        sel = (t > t_from + 1e-12) & (t <= t_to + 1e-12)
-        if not sel.any():
-            return float("nan"), float("nan")
-        return float(np.mean(np.array(self.positive)[sel])), float(np.mean(np.array(self.absolute)[sel]))
+    def mean(self, t: np.ndarray, i: int) -> tuple[float, float]:
+        """Mean positive and absolute power [W] from the trial's time ``t[i]`` to its end (``t``:
+        the trial's times, one per policy step, :attr:`TrialResult.t`)."""
+        (p0, a0), (p1, a1) = self.work[i], self.work[-1]
+        return (p1 - p0) / (t[-1] - t[i]), (a1 - a0) / (t[-1] - t[i])
 
 
 def _tracks(point: dict) -> bool:
@@ -217,21 +202,19 @@ def main(argv: list[str] | None = None) -> int:
         env = make_env(EnvConfig(gait=gait).for_trials(args.seconds, world="flat"))
         mass = env.robot.total_mass
         v_max = max(v_max, env.controller.command_ranges.vx[1])
-        meter = PowerMeter(env.sim.model)
-        mujoco.set_mjcb_control(meter)
+        log = WorkLog(env)
         try:
             for v in args.speeds:
                 env.controller.set_command(v, 0.0, 0.0)
                 rows = []
                 for seed in range(args.trials):
-                    meter.clear()
-                    r = run_trial(env, zero_policy(env), seconds=args.seconds, seed=seed)
-                    t0 = env.sim.time - r.duration
+                    log.start()
+                    r = run_trial(env, zero_policy(env), seconds=args.seconds, seed=seed, on_step=log)
                     t, x = np.array(r.t), np.array(r.x)
                     i = int(np.searchsorted(t, args.warmup - 1e-9))
                     measured = not r.fell and i < len(t) - 1
                     speed = float((x[-1] - x[i]) / (t[-1] - t[i])) if measured else float("nan")
-                    power, power_abs = meter.mean(t0 + t[i], t0 + t[-1]) if measured else (float("nan"),) * 2
+                    power, power_abs = log.mean(t, i) if measured else (float("nan"),) * 2
                     moving = measured and speed > 0
                     row = {
                         "gait": label,
@@ -279,7 +262,6 @@ def main(argv: list[str] | None = None) -> int:
                     flush=True,
                 )
         finally:
-            mujoco.set_mjcb_control(None)
             env.close()
     bands = speed_bands(points, v_max)
     print("cheapest gait per commanded speed band (upper edge [m/s], pattern, cycle time [s]):", bands)
