@@ -312,22 +312,12 @@ class Simulation:
                         meter()
                 self._state_at_forward = None
             if inner > 0:
-                if meter is None:
-                    mujoco.mj_step(m, d, nstep=inner)
-                else:
-                    for _ in range(inner):
-                        mujoco.mj_step(m, d)
-                        meter()
+                self._mj_steps(inner, meter)
                 n -= inner
         finally:
             opt.disableflags = flags
         if n > 0:
-            if meter is None:
-                mujoco.mj_step(m, d, nstep=n)
-            else:
-                for _ in range(n):
-                    mujoco.mj_step(m, d)
-                    meter()
+            self._mj_steps(n, meter)
         self._stale = True
         counts = self._warning_number.tolist()
         if any(counts[i] for i in _DIVERGENCE_INDEX):
@@ -339,6 +329,15 @@ class Simulation:
             self.diverged_reason = "non-finite qpos or qvel"
         if self.diverged_reason is not None:
             raise SimulationDivergedError(self.diverged_reason, self.time)
+
+    def _mj_steps(self, n: int, meter) -> None:
+        """``n`` plain physics steps: one ``mj_step`` call, or with the work meter one step at a time."""
+        if meter is None:
+            mujoco.mj_step(self.model, self.data, nstep=n)
+            return
+        for _ in range(n):
+            mujoco.mj_step(self.model, self.data)
+            meter()
 
     def _meter(self) -> None:
         """Add the physics step just taken to the work counters (see :meth:`step`)."""

@@ -162,31 +162,33 @@ def test_reusing_the_read_forward_pass_is_bitwise_mj_step(robot):
         np.testing.assert_array_equal(a, b)
 
 
-def _walk_states(robot, world, skip_inner_sensors, reuse_forward):
+def _walk_states(robot, world, skip_inner_sensors, reuse_forward, meter_work=False):
     """qpos, qvel and sensordata after every step of a noisy trot on rough ground (substep counts
-    10, 1 and 2 in turn), and every reading."""
+    10, 1 and 2 in turn), every reading, the simulation and the controls of every step."""
     sim, c, q0 = _standing_sim(robot, world)
     sim.skip_inner_sensors = skip_inner_sensors
     sim.reuse_forward = reuse_forward
+    sim.meter_work = meter_work
     sim.reset(q0)
     c.reset(q0)
     rng = np.random.default_rng(5)
-    states, readings = [], []
+    states, readings, controls = [], [], []
     for i in range(120):
         r = sim.read()
         readings.append(r.packed.copy())
         sim.set_joint_targets(c.step(sim.dt_control, quat_to_rpy(r.body_quat)).q_target + rng.normal(0, 0.05, 12))
+        controls.append(sim.data.ctrl.copy())
         sim.step((None, 1, 2)[i % 3])
         states.append(np.concatenate([sim.data.qpos, sim.data.qvel, sim.data.sensordata]))
-    return np.array(states), np.array(readings)
+    return np.array(states), np.array(readings), sim, controls
 
 
 @pytest.mark.parametrize("reuse_forward", [True, False])
 def test_skipping_the_inner_steps_sensors_changes_no_bit(robot, reuse_forward):
     world = load_world(paths.WORLD_TRAIN_PATH)
     assert Simulation(world.model, robot).skip_inner_sensors  # the default, on this world
-    fast, fast_readings = _walk_states(robot, world, True, reuse_forward)
-    plain, plain_readings = _walk_states(robot, world, False, reuse_forward)
+    fast, fast_readings, *_ = _walk_states(robot, world, True, reuse_forward)
+    plain, plain_readings, *_ = _walk_states(robot, world, False, reuse_forward)
     # The state after every step, and what the sensors hold right after it (the last substep's
     # values, which feet_xy and the ROS 2 bridge read without a forward pass), and every reading.
     np.testing.assert_array_equal(fast, plain)
@@ -195,31 +197,13 @@ def test_skipping_the_inner_steps_sensors_changes_no_bit(robot, reuse_forward):
     assert world.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_SENSOR == 0  # restored
 
 
-def _metered_walk(robot, world, meter_work, reuse_forward):
-    """The simulation, the state after every step and the controls of a noisy trot on rough
-    ground (substep counts 10, 1 and 2 in turn)."""
-    sim, c, q0 = _standing_sim(robot, world)
-    sim.reuse_forward = reuse_forward
-    sim.meter_work = meter_work
-    sim.reset(q0)
-    c.reset(q0)
-    rng = np.random.default_rng(5)
-    states, controls = [], []
-    for i in range(120):
-        r = sim.read()
-        sim.set_joint_targets(c.step(sim.dt_control, quat_to_rpy(r.body_quat)).q_target + rng.normal(0, 0.05, 12))
-        controls.append(sim.data.ctrl.copy())
-        sim.step((None, 1, 2)[i % 3])
-        states.append(np.concatenate([sim.data.qpos, sim.data.qvel, sim.data.sensordata]))
-    return sim, np.array(states), controls
-
-
 @pytest.mark.parametrize("reuse_forward", [True, False])
 def test_the_work_meter_changes_no_bit_and_counts_every_physics_step(robot, reuse_forward):
     world = load_world(paths.WORLD_TRAIN_PATH)
-    plain, plain_states, _ = _metered_walk(robot, world, False, reuse_forward)
-    sim, states, controls = _metered_walk(robot, world, True, reuse_forward)
+    plain_states, plain_readings, plain, _ = _walk_states(robot, world, True, reuse_forward)
+    states, readings, sim, controls = _walk_states(robot, world, True, reuse_forward, meter_work=True)
     np.testing.assert_array_equal(states, plain_states)
+    np.testing.assert_array_equal(readings, plain_readings)
     assert plain.work_abs == plain.work_positive == 0.0  # off: nothing counted
     # The same controls replayed with plain mj_step, one physics step at a time: the work of a step
     # is its actuator forces times the joint velocities it integrated the positions with.
