@@ -27,8 +27,8 @@ from collections.abc import Mapping, Sequence
 from typing import Any, NamedTuple
 
 from quadctl.errors import UnknownNameError
-from quadctl.suite import CASADI_ROW, TUNED_ROW
-from quadctl.terrain import KIND_LEVELS, MIDDLE_LEVEL
+from quadctl.suite import CASADI_ROW, SUITE_LEVELS, TUNED_ROW
+from quadctl.terrain import KIND_LEVELS, KINDS, MIDDLE_LEVEL
 
 #: Mean distance over the tuned fixed gait's at the middle level, and at the hardest level.
 MIDDLE_RATIO, HARDEST_RATIO = 1.3, 1.5
@@ -117,8 +117,12 @@ def controllers(rows: Sequence[Mapping[str, Any]]) -> list[str]:
 
 
 def check(rows: Sequence[Mapping[str, Any]], controller: str) -> list[Cell]:
-    """Every criterion cell of ``controller`` on ``rows`` (see the module docstring), middle level
-    first, then the hardest levels, then the stairs; a cell whose row is missing is left out.
+    """Every criterion cell of ``controller`` on ``rows`` (see the module docstring), over the
+    whole suite (every kind of :data:`~quadctl.terrain.KINDS`, levels
+    :data:`~quadctl.suite.SUITE_LEVELS`): middle level first, then the hardest levels, then the
+    stairs. A cell whose rows are not in ``rows`` is not met (its ``trials`` 0, its ``need`` says
+    which row is missing), and so is a kind's hardest level where the tuned fixed gait's rows do
+    not cover the suite's levels (it cannot be told).
 
     Raises:
         UnknownNameError: ``controller`` (or the tuned fixed gait) has no row.
@@ -129,31 +133,40 @@ def check(rows: Sequence[Mapping[str, Any]], controller: str) -> list[Cell]:
             raise UnknownNameError("suite controller", name, names)
     own = {(r["kind"], r["level"]): r for r in rows if r["controller"] == controller}
     tuned = {(r["kind"], r["level"]): r for r in rows if r["controller"] == TUNED_ROW}
-    kinds = list(dict.fromkeys(k for k, _ in own))
 
-    def cell(criterion: str, key: tuple[str, int], ratio: float | None) -> Cell | None:
+    def absent(criterion: str, key: tuple[str, int], what: str) -> Cell:
+        return Cell(criterion, *key, math.nan, math.nan, 0, 0, 0, False, f"not in the rows: {what}")
+
+    def cell(criterion: str, key: tuple[str, int], ratio: float | None) -> Cell:
         row, ref = own.get(key), tuned.get(key)
-        if row is None or ref is None:
-            return None
+        if row is None:
+            return absent(criterion, key, f"{controller!r} on {key[0]} L{key[1]}")
+        if ref is None and ratio is not None:
+            return absent(criterion, key, f"{TUNED_ROW!r} on {key[0]} L{key[1]}")
         falls, trials, completed = int(row["falls"]), int(row["trials"]), _completed(row)
         allowed = _allowed(trials)
+        reference = math.nan if ref is None else ref["distance_mean"]
         if ratio is None:
             met = trials - completed <= allowed
             need = f">= {trials - allowed}/{trials} completed"
         else:
-            met = falls <= allowed and row["distance_mean"] >= ratio * ref["distance_mean"]
+            met = falls <= allowed and row["distance_mean"] >= ratio * reference
             need = f">= {ratio}x, <= {allowed}/{trials} falls"
-        return Cell(criterion, *key, row["distance_mean"], ref["distance_mean"], falls, trials, completed, met, need)
+        return Cell(criterion, *key, row["distance_mean"], reference, falls, trials, completed, met, need)
 
-    cells = [cell("middle", (kind, MIDDLE_LEVEL), MIDDLE_RATIO) for kind in kinds]
-    for kind in kinds:
+    cells = [cell("middle", (kind, MIDDLE_LEVEL), MIDDLE_RATIO) for kind in KINDS]
+    for kind in KINDS:
+        uncovered = [lv for lv in SUITE_LEVELS if (kind, lv) not in tuned]
+        if uncovered:
+            cells.append(absent("hardest", (kind, uncovered[0]), f"{TUNED_ROW!r} on {kind} L{uncovered}"))
+            continue
         hard = [lv for (k, lv), r in tuned.items() if k == kind and r["falls"] >= HARD_FALL_SHARE * r["trials"]]
         if hard:
             cells.append(cell("hardest", (kind, max(hard)), HARDEST_RATIO))
     for kind in STAIRS:
-        levels = sorted(lv for k, lv in own if k == kind and KIND_LEVELS[kind][lv] >= STAIRS_RISE)
+        levels = [lv for lv in SUITE_LEVELS if KIND_LEVELS[kind][lv] >= STAIRS_RISE]
         cells.extend(cell("stairs", (kind, lv), None) for lv in levels)
-    return [c for c in cells if c is not None]
+    return cells
 
 
 def check_casadi(rows: Sequence[Mapping[str, Any]], shares: Mapping[tuple[str, int], float]) -> list[GaitCell]:
@@ -219,10 +232,11 @@ def markdown(cells: Sequence[Cell]) -> str:
                 c.criterion,
                 c.kind,
                 str(c.level),
-                f"{c.distance:.2f} m",
-                f"{c.ratio:.2f}x",
-                f"{c.falls}/{c.trials}",
-                f"{c.completed}/{c.trials}",
+                *(
+                    (f"{c.distance:.2f} m", f"{c.ratio:.2f}x", f"{c.falls}/{c.trials}", f"{c.completed}/{c.trials}")
+                    if c.trials
+                    else ("",) * 4
+                ),
                 c.need,
                 "yes" if c.met else "no",
             )

@@ -115,6 +115,39 @@ def test_the_script_prints_and_writes_the_cells(tmp_path, capsys):
     assert "unknown suite controller 'Nope'; valid: Tuned fixed gait, Learned" in err and "a row has no" not in err
 
 
+def test_cells_whose_rows_are_missing_are_not_met_and_say_which():
+    full = suite(tuned_falls={("bumps", 3): 4})
+    # The learned controller on bumps 3 alone (met), and the tuned gait on bumps only: the other
+    # kinds' middle cells, the stairs cells and the hardest levels of the kinds the tuned gait's
+    # rows do not cover are not met, and say which row is missing.
+    rows = [r for r in full if r["kind"] == "bumps" and (r["controller"] == TUNED_ROW or r["level"] == 3)]
+    cells = check(rows, LEARNED)
+    v = verdicts(cells)
+    assert v[("middle", "bumps", 3)] and v[("hardest", "bumps", 3)]
+    assert [k for k, met in v.items() if not met and k[0] == "middle"] == [("middle", k, 3) for k in KINDS[1:]]
+    assert [k for k in v if k[0] == "stairs"] == [
+        ("stairs", s, lv) for s in ("stairs_up", "stairs_down") for lv in (3, 4, 5)
+    ]
+    assert not any(met for k, met in v.items() if k[0] == "stairs")
+    blocks = next(c for c in cells if (c.criterion, c.kind) == ("hardest", "blocks"))
+    assert not blocks.met and blocks.trials == 0 and "'Tuned fixed gait' on blocks L[1, 2, 3, 4, 5]" in blocks.need
+    stairs = next(c for c in cells if (c.criterion, c.kind, c.level) == ("stairs", "stairs_up", 3))
+    assert stairs.need == "not in the rows: 'Learned' on stairs_up L3"
+    # Stairs need no tuned row: the learned controller's completions decide.
+    rows = [r for r in full if r["controller"] == LEARNED or r["kind"] != "stairs_up"]
+    assert all(c.met for c in check(rows, LEARNED) if c.criterion == "stairs")
+
+
+def test_the_script_counts_missing_cells_and_names_the_split(tmp_path, capsys):
+    rows = [r for r in suite() if r["kind"] == "bumps"]
+    path = tmp_path / "suite.json"
+    path.write_text(json.dumps({"rows": rows, "split": "validation"}))
+    assert load_script("training/suite_criteria.py").main.__wrapped__([str(path), "--controller", LEARNED]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("note: these rows are of the validation split, not the suite's held-out test trials")
+    assert "middle: 1 of 5 cells met\n" in text and "stairs: 0 of 6 cells met\n" in text and "(all)" not in text
+
+
 def gait_rows(casadi=None, trials=20):
     """Every kind at levels 1-5: the tuned gait at 1.0 m/s, the CasADi gait at 0.9 m/s with no
     fall, except where ``casadi[(kind, level)]`` gives (speed, falls)."""

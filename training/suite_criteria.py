@@ -10,7 +10,9 @@ at most 1 fall in 20), per kind the hardest level where the tuned fixed gait fal
 whose rise is at least 35 % of the hip height (at least 19 of 20 trials complete the course);
 see :mod:`quadctl.suite_criteria`. The rows are those ``training/evaluate_suite.py`` wrote
 (``--suite-json``); nothing is re-run. Prints a Markdown table per controller and a line per
-criterion (met on every cell or not); ``--json`` writes the cells.
+criterion (met on every cell or not); a cell of the suite whose rows the file does not hold is
+not met, and a file of another split than the test split is named as such; ``--json`` writes the
+cells.
 
 ``--casadi``: the CasADi gait's criterion on every kind and level (at least 0.85x the tuned fixed
 gait's mean speed, no fall, its calibration within 2 % of the search's simulated seconds, read
@@ -88,7 +90,8 @@ def main(argv: list[str] | None = None) -> int:
     if not args.controller and not args.casadi:
         raise UsageError("nothing to check: give --controller LABEL (repeatable), --casadi, or both")
     try:
-        rows = json.loads(args.suite_json.read_text())["rows"]
+        data = json.loads(args.suite_json.read_text())
+        rows = data["rows"]
     except FileNotFoundError:
         raise UsageError(f"{args.suite_json}: no such file (write it with training/evaluate_suite.py)") from None
     except (json.JSONDecodeError, KeyError, TypeError) as exc:
@@ -100,6 +103,9 @@ def main(argv: list[str] | None = None) -> int:
         rows,
         ROW_FIELDS + (CONTROLLER_FIELDS if args.controller else ()) + (CASADI_FIELDS if args.casadi else ()),
     )
+    split = data.get("split") if isinstance(data, dict) else None
+    if split != "test":  # the targets are on the held-out test rows
+        print(f"note: these rows are of the {split or 'unrecorded'} split, not the suite's held-out test trials\n")
     out = {}
     for name in args.controller:
         cells = check(rows, name)
