@@ -77,6 +77,14 @@ def sensors_are_stateless(model: mujoco.MjModel) -> bool:
     )
 
 
+def _as_slice(index: np.ndarray) -> slice | np.ndarray:
+    """``index`` as the slice it spans when its entries run contiguously upward, else itself."""
+    start = int(index[0])
+    if np.array_equal(index, np.arange(start, start + len(index))):
+        return slice(start, start + len(index))
+    return index
+
+
 def finish_packed(rows: np.ndarray) -> None:
     """Turn (n, 65) rows of :meth:`Simulation.read_raw` into :attr:`SensorReading.packed`'s values,
     in place: each trunk quaternion divided by its norm and each touch force compared with
@@ -193,6 +201,12 @@ class Simulation:
         self._opt = model.opt
         self._qpos, self._qvel, self._sensordata = self.data.qpos, self.data.qvel, self.data.sensordata
         self._actuator_force = self.data.actuator_force
+        # The work meter's buffer (a row of the 12 servo powers per physics step of a call), and
+        # its gathers: slices where the indices run contiguously (views, no copy), as they do on
+        # the robots quadctl builds.
+        self._power = np.empty((max(substeps_per_control, 1), len(self._act)))
+        self._power_rows = 0
+        self._force_index, self._speed_index = _as_slice(self._act), _as_slice(self._vadr)
         self._foot_sites = [self._id(mujoco.mjtObj.mjOBJ_SITE, f) for f in names.foot_sites]
         self.diverged_reason: str | None = None
         self._stale = True
@@ -297,7 +311,8 @@ class Simulation:
         flags = opt.disableflags
         if inner > 0:
             opt.disableflags = flags | _SENSOR_BIT
-        meter = self._meter if self.meter_work else None
+        meter = self._record_power if self.meter_work else None
+        self._power_rows = 0
         try:
             if n >= 1 and self.reuse_forward and self._state_at_forward is not None:
                 if qpos.tobytes() + qvel.tobytes() == self._state_at_forward:
@@ -318,6 +333,8 @@ class Simulation:
             opt.disableflags = flags
         if n > 0:
             self._mj_steps(n, meter)
+        if self._power_rows:
+            self._add_work()
         self._stale = True
         counts = self._warning_number.tolist()
         if any(counts[i] for i in _DIVERGENCE_INDEX):
@@ -339,12 +356,22 @@ class Simulation:
             mujoco.mj_step(self.model, self.data)
             meter()
 
-    def _meter(self) -> None:
-        """Add the physics step just taken to the work counters (see :meth:`step`)."""
-        p = self._actuator_force[self._act] * self._qvel[self._vadr]
+    def _record_power(self) -> None:
+        """The servo powers ``tau_j * qdot_j`` of the physics step just taken, as the next row of the
+        call's buffer (:meth:`_add_work` sums them once per call)."""
+        k = self._power_rows
+        if k == len(self._power):
+            self._power = np.concatenate([self._power, np.empty_like(self._power)])
+        np.multiply(self._actuator_force[self._force_index], self._qvel[self._speed_index], out=self._power[k])
+        self._power_rows = k + 1
+
+    def _add_work(self) -> None:
+        """Add the buffered steps' work to :attr:`work_abs` and :attr:`work_positive`."""
+        p = self._power[: self._power_rows]
         dt = self._opt.timestep
         self.work_abs += float(np.abs(p).sum()) * dt
         self.work_positive += float(np.maximum(p, 0.0).sum()) * dt
+        self._power_rows = 0
 
     def read(self) -> SensorReading:
         """Read every robot sensor at the current state.

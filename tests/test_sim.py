@@ -220,7 +220,9 @@ def test_the_work_meter_changes_no_bit_and_counts_every_physics_step(robot, reus
             work_abs += float(np.abs(p).sum()) * dt
             work_positive += float(np.maximum(p, 0.0).sum()) * dt
     np.testing.assert_array_equal(d.qpos, sim.data.qpos)
-    assert (sim.work_abs, sim.work_positive) == (work_abs, work_positive)
+    # (The meter sums each call's steps at once: another order of the same terms.)
+    assert sim.work_abs == pytest.approx(work_abs, rel=1e-12)
+    assert sim.work_positive == pytest.approx(work_positive, rel=1e-12)
     assert work_abs > 1.0 and 0.3 * work_abs < work_positive < work_abs
 
 
