@@ -293,7 +293,8 @@ class Simulation:
         actuator forces the step applied, the joint velocities it integrated the positions with:
         the work of the discrete step) is added to :attr:`work_abs` and :attr:`work_positive`.
         Sampling the power once per controller tick instead misses the servos' torque peaks after
-        each new target (on the suite's courses it read 7-53 % less, depending on the gait).
+        each new target (on the suite's rows it read up to 55 % less, 9 % at the median, depending
+        on the controller).
 
         Raises:
             SimulationDivergedError: on a MuJoCo BADQACC/BADQVEL/BADQPOS warning, a BADCTRL
